@@ -1,0 +1,3 @@
+from dedp_sumo.cli import main
+
+raise SystemExit(main())

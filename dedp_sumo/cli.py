@@ -1,0 +1,106 @@
+"""Command-line interface: argument parsing only.
+
+Every subcommand is a pure typed function in :mod:`dedp_sumo.commands`; ``main``
+parses, calls it, and is the one place that turns a :class:`DedpError` into
+``ErrorName: message`` and exit status 2.  Other exceptions are bugs and keep their
+tracebacks.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Sequence
+
+from dedp_sumo.errors import DedpError
+
+
+def _versions() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    from dedp_sumo import __version__
+
+    parts = [f"dedp-sumo {__version__}"]
+    for pkg in ("torch", "numpy", "sumolib", "libsumo", "eclipse-sumo"):
+        try:
+            parts.append(f"{pkg} {version(pkg)}")
+        except PackageNotFoundError:
+            parts.append(f"{pkg} (not installed)")
+    return "\n".join(parts)
+
+
+class _VersionAction(argparse.Action):
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+        super().__init__(option_strings=option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(_versions())
+        parser.exit()
+
+
+def _time(s: str) -> float:
+    """Seconds, or MATSim/SUMO clock time HH:MM[:SS]."""
+    if ":" in s:
+        parts = [float(x) for x in s.split(":")]
+        while len(parts) < 3:
+            parts.append(0.0)
+        return parts[0] * 3600 + parts[1] * 60 + parts[2]
+    return float(s)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="dedp-sumo", description="Optimal traffic control by DEDP + expectation propagation, validated in SUMO.")
+    p.add_argument("--version", action=_VersionAction, help="print the versions of dedp-sumo, torch, sumolib and libsumo")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    imp = sub.add_parser("import-network", help="turn a SUMO or MATSim scenario into a model file")
+    imp.add_argument("source", type=Path, help=".sumocfg, .net.xml[.gz] or MATSim network.xml[.gz]")
+    imp.add_argument("--plans", type=Path, help="MATSim plans/population file (v4, v5, v6; plain or gzip)")
+    imp.add_argument("--routes", type=Path, nargs="+", default=[], help="SUMO route/trip/flow files (with a .net.xml)")
+    imp.add_argument("--begin", type=_time, help="simulation begin (s or HH:MM:SS); default from the .sumocfg or 0")
+    imp.add_argument("--end", type=_time, help="simulation end; default from the .sumocfg or 24:00:00")
+    imp.add_argument("--step", type=float, default=60.0, help="model time step in seconds (default 60)")
+    imp.add_argument("--sample-factor", type=float, default=1.0, help="each modelled individual stands for 1/f vehicles; capacities are scaled by f")
+    imp.add_argument("-o", "--output", type=Path, required=True, help="model file to write (.json or .json.gz)")
+    imp.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+
+    _add_optimize(sub)
+    return p
+
+
+def _add_optimize(sub) -> None:
+    try:
+        from dedp_sumo.commands.optimize import add_arguments
+    except ImportError:  # pragma: no cover - optimizer not built yet
+        return
+    add_arguments(sub.add_parser("optimize", help="learn control rates with the EP optimizer"))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "import-network":
+            from dedp_sumo.commands.import_network import import_network
+
+            model = import_network(
+                args.source, args.output, plans=args.plans, routes=args.routes, begin_s=args.begin,
+                end_s=args.end, step_s=args.step, sample_factor=args.sample_factor,
+            )
+            s = model.summary()
+            if args.json:
+                print(json.dumps(s))
+            else:
+                print(
+                    f"{args.output}: {s['road_links']} road links, {s['facilities']} facilities, {s['events']} events, "
+                    f"{s['agents']} agents, {s['signals']} signals ({s['signal_phases']} phases), "
+                    f"{s['diverges']} diverges; {s['steps']} steps of {s['step_s']:g} s from {s['begin_s']:g} s ({s['source_format']})"
+                )
+            return 0
+        return args.run(args)
+    except DedpError as e:
+        print(f"{type(e).__name__}: {e}", file=sys.stderr)
+        return e.exit_code
+    except KeyboardInterrupt:
+        print("Interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,55 @@
+"""The one exception hierarchy of dedp-sumo.
+
+The CLI catches :class:`DedpError` once and prints ``ErrorName: message``; anything
+else is a bug and keeps its traceback.  Messages name the file, the element (or line)
+and what to do about it, on one line.
+"""
+from __future__ import annotations
+
+
+class DedpError(Exception):
+    """Base class of every error the tool reports to users."""
+
+    exit_code = 2
+
+
+class InputError(DedpError):
+    """A scenario or model file cannot be used as given."""
+
+
+class XMLFormatError(InputError):
+    """Malformed, hostile or unreadable XML (including corrupt gzip)."""
+
+
+class NetworkImportError(InputError):
+    """A network is structurally unusable (bad capacities, disconnected, ...)."""
+
+
+class DemandError(InputError):
+    """Plans, routes or trips refer to unknown ids or are empty."""
+
+
+class SignalProgramError(InputError):
+    """A traffic-light program is missing or inconsistent."""
+
+
+class ModelFormatError(InputError):
+    """A model or policy file is not one this version reads."""
+
+
+class ConfigError(DedpError):
+    """Command-line options that contradict each other or the model."""
+
+
+class SimulationError(DedpError):
+    """SUMO failed to run a scenario."""
+
+
+def where(path: object, element: str | None = None, line: int | None = None) -> str:
+    """``file[:line] <element>`` prefix used by every input error message."""
+    s = str(path)
+    if line is not None:
+        s += f":{line}"
+    if element:
+        s += f" <{element}>"
+    return s

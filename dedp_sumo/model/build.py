@@ -1,0 +1,280 @@
+"""Assemble a :class:`Model` from what an importer read.
+
+Both importers reduce their formats to the same raw pieces (links, allowed
+link-to-link movements, signal plans and plans whose routes list the links actually
+traversed); this module turns them into facilities, events, demand splits, diverges
+and departure controls, so the two importers cannot drift apart.
+"""
+from __future__ import annotations
+
+from collections import Counter, defaultdict
+from dataclasses import dataclass, replace
+from typing import Iterable, Sequence
+
+from dedp_sumo.errors import DemandError, NetworkImportError
+from dedp_sumo.model.core import (
+    Activity,
+    Agent,
+    DepartureControl,
+    Diverge,
+    Event,
+    Leg,
+    Location,
+    Model,
+    Scoring,
+    SignalPlan,
+    TimeGrid,
+)
+
+
+@dataclass(frozen=True)
+class RawMovement:
+    """A permitted link-to-link move (SUMO connection or MATSim node turn)."""
+
+    from_link: str
+    to_link: str
+    signal: int = -1
+    phases: tuple[int, ...] = ()
+    via: str = ""
+
+
+@dataclass(frozen=True)
+class RawActivity:
+    type: str
+    link: str
+    end_s: float | None = None
+    dur_s: float | None = None
+
+
+@dataclass(frozen=True)
+class RawLeg:
+    """``route`` lists the links traversed, from the first link entered to the link
+    the traveller arrives from (MATSim: start link excluded, end link included;
+    SUMO: departure and arrival edges both included)."""
+
+    mode: str
+    dep_s: float | None
+    route: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class RawPlan:
+    id: str
+    activities: tuple[RawActivity, ...]
+    legs: tuple[RawLeg, ...]
+    vtype: str = ""
+
+
+def facility_id(activity_type: str, link: str) -> str:
+    return f"fac:{activity_type}@{link}"
+
+
+def build_model(
+    *,
+    name: str,
+    source_format: str,
+    source_files: Sequence[str],
+    links: Sequence[Location],
+    movements: Iterable[RawMovement],
+    plans: Iterable[RawPlan],
+    signals: Sequence[SignalPlan],
+    time: TimeGrid,
+    scoring: Scoring,
+    origin: str = "",
+    sample_factor: float = 1.0,
+    sumo_config: str = "",
+) -> Model:
+    """Build the model; ``origin`` names the demand file for error messages."""
+    link_index = {l.id: i for i, l in enumerate(links)}
+    for l in links:
+        _check_link(l, source_files[0] if source_files else name)
+    locations: list[Location] = list(links)
+    loc_index = dict(link_index)
+
+    succ: dict[int, dict[int, RawMovement]] = defaultdict(dict)
+    for mv in movements:
+        a, b = link_index.get(mv.from_link), link_index.get(mv.to_link)
+        if a is None or b is None:
+            continue  # a connection to an edge the model drops (e.g. internal or non-car)
+        succ[a].setdefault(b, mv)
+
+    def fac(activity_type: str, link: str, where: str) -> int:
+        if link not in link_index:
+            raise DemandError(f"{where}: unknown link/edge id '{link}'; use an id from the network")
+        fid = facility_id(activity_type, link)
+        if fid not in loc_index:
+            loc_index[fid] = len(locations)
+            locations.append(Location(id=fid, kind="facility", source_id=link, activity=activity_type))
+        return loc_index[fid]
+
+    agents: list[Agent] = []
+    # traversal counts: (location, next location) -> vehicles, from the demand's routes
+    transitions: Counter[tuple[int, int]] = Counter()
+    for plan in plans:
+        where = f"{origin} <person/vehicle id='{plan.id}'>"
+        if len(plan.activities) < 2 or len(plan.legs) != len(plan.activities) - 1:
+            raise DemandError(f"{where}: a plan needs activities separated by legs; fix the plan")
+        acts = [Activity(a.type, fac(a.type, a.link, where), a.end_s, a.dur_s) for a in plan.activities]
+        legs = []
+        for i, leg in enumerate(plan.legs):
+            route = []
+            for lid in leg.route:
+                if lid not in link_index:
+                    raise DemandError(f"{where}: route uses unknown link/edge id '{lid}'; use ids from the network")
+                route.append(link_index[lid])
+            for u, v in zip(route, route[1:]):
+                if v not in succ.get(u, {}):
+                    raise DemandError(
+                        f"{where}: route goes {locations[u].source_id} -> {locations[v].source_id}, which the network does not connect; reroute the plan"
+                    )
+            src, dst = acts[i].facility, acts[i + 1].facility
+            chain = [src, *route, dst]
+            if not route and src != dst:
+                raise DemandError(
+                    f"{where}: leg {i} from link {plan.activities[i].link} to {plan.activities[i+1].link} has an empty route; give the route"
+                )
+            for u, v in zip(chain, chain[1:]):
+                if u != v:
+                    transitions[(u, v)] += 1
+            legs.append(Leg(leg.mode, leg.dep_s, tuple(route)))
+        group = ">".join(locations[a.facility].id for a in acts)
+        agents.append(Agent(plan.id, group, tuple(acts), tuple(legs), plan.vtype))
+    if not agents:
+        raise DemandError(f"{origin or name}: the demand is empty (no persons, vehicles, trips or flows); add demand")
+
+    # events: every permitted movement, plus the departures and arrivals the demand uses
+    events: list[Event] = []
+    out_total: Counter[int] = Counter()
+    for (u, v), n in transitions.items():
+        out_total[u] += n
+    for a in sorted(succ):
+        for b, mv in succ[a].items():
+            events.append(Event(a, b, "move", 0.0, signal=mv.signal, phases=mv.phases, via=mv.via))
+    for (u, v) in sorted(transitions):
+        ku, kv = locations[u].kind, locations[v].kind
+        if ku == "facility" and kv == "link":
+            events.append(Event(u, v, "depart", 0.0))
+        elif ku == "link" and kv == "facility":
+            events.append(Event(u, v, "arrive", 0.0))
+        elif ku == "facility" and kv == "facility":
+            events.append(Event(u, v, "transfer", 0.0))
+    events = _with_demand_splits(events, transitions, out_total)
+    departures, events = _departure_controls(locations, events, agents)
+    diverges, events = _diverges(locations, events, transitions)
+    return Model(
+        name=name,
+        source_format=source_format,
+        source_files=tuple(source_files),
+        locations=tuple(locations),
+        events=tuple(events),
+        departures=tuple(departures),
+        diverges=tuple(diverges),
+        signals=tuple(signals),
+        agents=tuple(agents),
+        time=time,
+        scoring=scoring,
+        sample_factor=sample_factor,
+        sumo_config=sumo_config,
+    )
+
+
+def _check_link(l: Location, file: str) -> None:
+    for attr in ("length_m", "freespeed_mps", "flow_capacity_vps", "lanes"):
+        v = getattr(l, attr)
+        if not (v > 0):
+            raise NetworkImportError(
+                f"{file} <link/edge id='{l.source_id}'>: {attr.replace('_', ' ')} is {v}; it must be positive (fix the network)"
+            )
+
+
+def _with_demand_splits(events: list[Event], transitions: Counter, out_total: Counter) -> list[Event]:
+    """Turning/exit fractions from the demand; unused locations split evenly."""
+    by_src: dict[int, list[int]] = defaultdict(list)
+    for i, e in enumerate(events):
+        by_src[e.src].append(i)
+    out = list(events)
+    for src, idx in by_src.items():
+        total = out_total.get(src, 0)
+        for i in idx:
+            e = events[i]
+            share = transitions.get((e.src, e.dst), 0) / total if total else (1.0 / len(idx) if e.kind == "move" else 0.0)
+            out[i] = replace(e, split=share)
+    return out
+
+
+def _departure_controls(locations, events, agents):
+    counts: Counter[int] = Counter()
+    groups: dict[int, str] = {}
+    for ag in agents:
+        for a in ag.activities[:-1]:
+            counts[a.facility] += 1
+            groups.setdefault(a.facility, ag.group)
+    controls = []
+    index = {}
+    for f in sorted(counts):
+        index[f] = len(controls)
+        controls.append(DepartureControl(facility=f, group=locations[f].id, agents=counts[f]))
+    out = [replace(e, departure=index[e.src]) if e.kind in ("depart", "transfer") else e for e in events]
+    return controls, out
+
+
+def _diverges(locations, events, transitions):
+    """Controllable route choice: among the outgoing events of a location, those whose
+    target still reaches every facility that the location's demand is heading to."""
+    n = len(locations)
+    fwd: dict[int, set[int]] = defaultdict(set)
+    for e in events:
+        fwd[e.src].add(e.dst)
+    # facilities each location's demand is bound for, from the plans' chains
+    bound: dict[int, set[int]] = defaultdict(set)
+    dests_after: dict[int, set[int]] = defaultdict(set)
+    for (u, v) in transitions:
+        if locations[v].kind == "facility":
+            dests_after[u].add(v)
+    # propagate backwards along used transitions until fixed point
+    used_pred: dict[int, set[int]] = defaultdict(set)
+    for (u, v) in transitions:
+        if locations[v].kind == "link":
+            used_pred[v].add(u)
+    stack = [(u, f) for u, fs in dests_after.items() for f in fs]
+    while stack:
+        u, f = stack.pop()
+        if f in bound[u]:
+            continue
+        bound[u].add(f)
+        for p in used_pred.get(u, ()):
+            if locations[p].kind == "link" or p != f:
+                stack.append((p, f))
+    reach_cache: dict[int, set[int]] = {}
+
+    def reach(s: int) -> set[int]:
+        if s not in reach_cache:
+            seen, st = {s}, [s]
+            while st:
+                x = st.pop()
+                for y in fwd.get(x, ()):
+                    if y not in seen and locations[y].kind == "link":
+                        seen.add(y)
+                        st.append(y)
+                    elif locations[y].kind == "facility":
+                        seen.add(y)
+            reach_cache[s] = seen
+        return reach_cache[s]
+
+    by_src: dict[int, list[int]] = defaultdict(list)
+    for i, e in enumerate(events):
+        if e.kind in ("move", "depart"):
+            by_src[e.src].append(i)
+    diverges = []
+    out = list(events)
+    for src in sorted(by_src):
+        targets = bound.get(src, set())
+        if not targets:
+            continue
+        cand = [i for i in by_src[src] if targets <= reach(events[i].dst)]
+        if len(cand) >= 2 and sum(events[i].split for i in cand) > 0:
+            d = len(diverges)
+            diverges.append(Diverge(location=src, events=tuple(cand)))
+            for i in cand:
+                out[i] = replace(out[i], diverge=d)
+    return diverges, out

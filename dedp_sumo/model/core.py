@@ -1,0 +1,267 @@
+"""The location-event model of a DEDP (Yang, Liu & Dong 2019, section 3.1).
+
+State: the population count at every :class:`Location` (facilities and road links).
+Events: one individual moves ``src -> dst`` (:class:`Event`), with the rate law of
+:mod:`dedp_sumo.model.rates`.  Controls act on event rates: departure rates of
+facilities (:class:`DepartureControl`), splits at diverges (:class:`Diverge`) and
+green shares of signal phases (:class:`SignalPlan`).
+
+Indices: every cross-reference is an integer index into ``Model.locations`` /
+``Model.events`` / ... so that the model maps directly onto tensors.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+#: MATSim's default space one vehicle takes in a jam (m per vehicle and lane).
+VEHICLE_SPACE_M = 7.5
+
+
+@dataclass(frozen=True)
+class Location:
+    """A facility (activity place) or a road link.
+
+    Link quantities are per link (all lanes together): ``flow_capacity_vps`` is the
+    maximum outflow in vehicles per second, ``storage_veh`` the vehicles it holds in a
+    jam.  Facilities have infinite capacity and storage; ``activity`` names the
+    activity type performed there and ``source_id`` the link/edge it is attached to.
+    """
+
+    id: str
+    kind: str  # "link" | "facility"
+    source_id: str
+    length_m: float = 0.0
+    lanes: float = 0.0
+    freespeed_mps: float = 0.0
+    flow_capacity_vps: float = math.inf
+    storage_veh: float = math.inf
+    activity: str = ""
+    from_node: str = ""
+    to_node: str = ""
+
+    @property
+    def is_link(self) -> bool:
+        return self.kind == "link"
+
+    @property
+    def free_flow_time_s(self) -> float:
+        return self.length_m / self.freespeed_mps if self.is_link else 0.0
+
+
+@dataclass(frozen=True)
+class Event:
+    """One individual moves ``src -> dst`` (location indices).
+
+    ``kind`` is "depart" (facility -> link), "move" (link -> link) or "arrive"
+    (link -> facility).  ``split`` is the share of ``src``'s sending flow that takes this
+    event under the scenario's own demand (turning fraction / exit fraction).
+    ``departure`` indexes ``Model.departures`` (departure events only), ``diverge``
+    indexes ``Model.diverges`` when the split is controllable, ``signal`` indexes
+    ``Model.signals`` and ``phases`` lists the phase indices (within that signal's
+    program) that give this movement green.
+    """
+
+    src: int
+    dst: int
+    kind: str
+    split: float = 1.0
+    departure: int = -1
+    diverge: int = -1
+    signal: int = -1
+    phases: tuple[int, ...] = ()
+    via: str = ""  # SUMO connection "fromEdge_lane>toEdge_lane" or MATSim node id
+
+
+@dataclass(frozen=True)
+class DepartureControl:
+    """The rate (per individual and second) at which people leave ``facility``."""
+
+    facility: int
+    group: str
+    agents: int
+
+
+@dataclass(frozen=True)
+class Diverge:
+    """A location whose sending flow splits over several events (route choice)."""
+
+    location: int
+    events: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class SignalPhase:
+    """One phase of a SUMO tlLogic (``state`` uses SUMO's letters)."""
+
+    state: str
+    duration_s: float
+    min_dur_s: float
+    max_dur_s: float
+    name: str = ""
+
+    @property
+    def is_green(self) -> bool:
+        """A phase whose time is controllable: it shows green and no yellow/red-yellow."""
+        return any(c in "Gg" for c in self.state) and not any(c in "yYu" for c in self.state)
+
+
+@dataclass(frozen=True)
+class SignalPlan:
+    """A traffic light's program: the phases, in order, that the scenario runs."""
+
+    id: str
+    program_id: str
+    offset_s: float
+    phases: tuple[SignalPhase, ...]
+    kind: str = "static"
+    #: for every controlled link index of the tls: (from_edge, to_edge, from_lane, to_lane)
+    links: tuple[tuple[str, str, int, int], ...] = ()
+
+    @property
+    def cycle_s(self) -> float:
+        return sum(p.duration_s for p in self.phases)
+
+    @property
+    def green_phases(self) -> tuple[int, ...]:
+        return tuple(i for i, p in enumerate(self.phases) if p.is_green)
+
+    @property
+    def fixed_time_s(self) -> float:
+        """Yellow, red-yellow and all-red time: kept as the program has it."""
+        return sum(p.duration_s for i, p in enumerate(self.phases) if not p.is_green)
+
+
+@dataclass(frozen=True)
+class Activity:
+    """One activity of a plan.  Times are seconds since midnight; None when absent."""
+
+    type: str
+    facility: int
+    end_s: float | None = None
+    dur_s: float | None = None
+
+
+@dataclass(frozen=True)
+class Leg:
+    """The trip between two activities; ``route`` lists link location indices."""
+
+    mode: str
+    dep_s: float | None
+    route: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class Agent:
+    """One individual (MATSim person, or SUMO vehicle/trip/person) with its plan.
+
+    A SUMO trip becomes an agent with two activities: an origin facility left at
+    ``depart`` and a destination facility.  ``group`` gathers agents whose plans share
+    the same sequence of facilities (the departure-control unit).
+    """
+
+    id: str
+    group: str
+    activities: tuple[Activity, ...]
+    legs: tuple[Leg, ...]
+    vtype: str = ""
+
+
+@dataclass(frozen=True)
+class ActivityParams:
+    """MATSim's per-activity scoring parameters (seconds since midnight)."""
+
+    type: str
+    typical_duration_s: float
+    opening_s: float | None = None
+    closing_s: float | None = None
+    latest_start_s: float | None = None
+    earliest_end_s: float | None = None
+    minimal_duration_s: float | None = None
+    priority: float = 1.0
+
+
+@dataclass(frozen=True)
+class Scoring:
+    """Charypar-Nagel scoring with MATSim's defaults (utils per hour)."""
+
+    performing: float = 6.0
+    traveling: float = -6.0
+    late_arrival: float = -18.0
+    early_departure: float = 0.0
+    waiting: float = 0.0
+    activities: tuple[ActivityParams, ...] = ()
+
+    def params(self, activity_type: str) -> ActivityParams:
+        for a in self.activities:
+            if a.type == activity_type:
+                return a
+        # MATSim refuses unknown types; we fall back to a 12 h typical duration so that
+        # trip-only SUMO demand (activities "origin"/"destination") still scores.
+        return ActivityParams(type=activity_type, typical_duration_s=12 * 3600.0)
+
+
+@dataclass(frozen=True)
+class TimeGrid:
+    """``steps`` steps of ``step_s`` seconds from ``begin_s``; marginals live at step ends."""
+
+    begin_s: float = 0.0
+    step_s: float = 60.0
+    steps: int = 1440
+
+    @property
+    def end_s(self) -> float:
+        return self.begin_s + self.step_s * self.steps
+
+
+@dataclass(frozen=True)
+class Model:
+    """A complete DEDP: locations, events, controls, demand, scoring and time grid."""
+
+    name: str
+    source_format: str  # "sumo" | "matsim"
+    source_files: tuple[str, ...]
+    locations: tuple[Location, ...]
+    events: tuple[Event, ...]
+    departures: tuple[DepartureControl, ...]
+    diverges: tuple[Diverge, ...]
+    signals: tuple[SignalPlan, ...]
+    agents: tuple[Agent, ...]
+    time: TimeGrid
+    scoring: Scoring = field(default_factory=Scoring)
+    #: each modelled individual stands for 1/sample_factor vehicles (MATSim's
+    #: flow/storageCapacityFactor): capacities are multiplied by it.
+    sample_factor: float = 1.0
+    #: optional path (relative to the model file) of the SUMO scenario used for replay
+    sumo_config: str = ""
+
+    @property
+    def road_links(self) -> tuple[int, ...]:
+        return tuple(i for i, l in enumerate(self.locations) if l.is_link)
+
+    @property
+    def facilities(self) -> tuple[int, ...]:
+        return tuple(i for i, l in enumerate(self.locations) if not l.is_link)
+
+    def location_index(self) -> dict[str, int]:
+        return {l.id: i for i, l in enumerate(self.locations)}
+
+    def summary(self) -> dict:
+        return {
+            "name": self.name,
+            "source_format": self.source_format,
+            "road_links": len(self.road_links),
+            "facilities": len(self.facilities),
+            "locations": len(self.locations),
+            "events": len(self.events),
+            "agents": len(self.agents),
+            "departure_controls": len(self.departures),
+            "diverges": len(self.diverges),
+            "signals": len(self.signals),
+            "signal_phases": sum(len(s.phases) for s in self.signals),
+            "step_s": self.time.step_s,
+            "horizon_s": self.time.end_s,
+            "begin_s": self.time.begin_s,
+            "steps": self.time.steps,
+            "sample_factor": self.sample_factor,
+        }
