@@ -1,6 +1,8 @@
 """``dedp-sumo import-network``: a SUMO or MATSim scenario becomes a model file."""
 from __future__ import annotations
 
+import dataclasses
+import os
 from pathlib import Path
 from typing import Sequence
 
@@ -46,5 +48,8 @@ def import_network(
         if plans is not None:
             raise ConfigError("--plans is for MATSim networks; SUMO demand goes in --routes")
         model = import_sumo(Path(source), [Path(r) for r in routes], begin_s=begin_s, end_s=end_s, step_s=step_s, sample_factor=sample_factor)
+    if model.sumo_config and os.path.isabs(model.sumo_config):
+        # the model file names its scenario relative to itself (Model.sumo_config)
+        model = dataclasses.replace(model, sumo_config=os.path.relpath(model.sumo_config, Path(output).resolve().parent))
     save_model(model, output)
     return model

@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 from typing import Iterable, Sequence
 
 from dedp_sumo.errors import DemandError, NetworkImportError
+from dedp_sumo.model.graph import diverges as _diverges
 from dedp_sumo.model.core import (
     Activity,
     Agent,
@@ -83,13 +84,21 @@ def build_model(
     origin: str = "",
     sample_factor: float = 1.0,
     sumo_config: str = "",
+    allow_empty_demand: bool = False,
 ) -> Model:
-    """Build the model; ``origin`` names the demand file for error messages."""
-    link_index = {l.id: i for i, l in enumerate(links)}
+    """Build the model; ``origin`` names the demand file for error messages.
+
+    ``allow_empty_demand`` admits a network-only model (no agents), e.g. a MATSim
+    network imported without plans; otherwise empty demand is a :class:`DemandError`.
+    """
+    # raw pieces name links by their source ids (SUMO edge / MATSim link ids)
+    link_index = {l.source_id: i for i, l in enumerate(links)}
+    if len(link_index) != len(links):
+        raise NetworkImportError(f"{source_files[0] if source_files else name}: duplicate link/edge ids; make ids unique")
     for l in links:
         _check_link(l, source_files[0] if source_files else name)
     locations: list[Location] = list(links)
-    loc_index = dict(link_index)
+    loc_index = {l.id: i for i, l in enumerate(links)}
 
     succ: dict[int, dict[int, RawMovement]] = defaultdict(dict)
     for mv in movements:
@@ -129,7 +138,7 @@ def build_model(
                     )
             src, dst = acts[i].facility, acts[i + 1].facility
             chain = [src, *route, dst]
-            if not route and src != dst:
+            if not route and src != dst and plan.activities[i].link != plan.activities[i + 1].link:
                 raise DemandError(
                     f"{where}: leg {i} from link {plan.activities[i].link} to {plan.activities[i+1].link} has an empty route; give the route"
                 )
@@ -139,7 +148,7 @@ def build_model(
             legs.append(Leg(leg.mode, leg.dep_s, tuple(route)))
         group = ">".join(locations[a.facility].id for a in acts)
         agents.append(Agent(plan.id, group, tuple(acts), tuple(legs), plan.vtype))
-    if not agents:
+    if not agents and not allow_empty_demand:
         raise DemandError(f"{origin or name}: the demand is empty (no persons, vehicles, trips or flows); add demand")
 
     # events: every permitted movement, plus the departures and arrivals the demand uses
@@ -150,10 +159,21 @@ def build_model(
     for a in sorted(succ):
         for b, mv in succ[a].items():
             events.append(Event(a, b, "move", 0.0, signal=mv.signal, phases=mv.phases, via=mv.via))
+    depart_pairs = set()
+    for (u, v) in sorted(transitions):
+        if locations[u].kind == "facility" and locations[v].kind == "link":
+            depart_pairs.add((u, v))
+            # MATSim: a traveller starts at the end of the activity's link, so every
+            # successor of that link is a possible first link (route choice at home)
+            home = link_index[locations[u].source_id]
+            if v != home and v in succ.get(home, {}):
+                depart_pairs.update((u, w) for w in succ[home])
+    for u, v in sorted(depart_pairs):
+        events.append(Event(u, v, "depart", 0.0))
     for (u, v) in sorted(transitions):
         ku, kv = locations[u].kind, locations[v].kind
         if ku == "facility" and kv == "link":
-            events.append(Event(u, v, "depart", 0.0))
+            continue
         elif ku == "link" and kv == "facility":
             events.append(Event(u, v, "arrive", 0.0))
         elif ku == "facility" and kv == "facility":
@@ -216,65 +236,3 @@ def _departure_controls(locations, events, agents):
         controls.append(DepartureControl(facility=f, group=locations[f].id, agents=counts[f]))
     out = [replace(e, departure=index[e.src]) if e.kind in ("depart", "transfer") else e for e in events]
     return controls, out
-
-
-def _diverges(locations, events, transitions):
-    """Controllable route choice: among the outgoing events of a location, those whose
-    target still reaches every facility that the location's demand is heading to."""
-    n = len(locations)
-    fwd: dict[int, set[int]] = defaultdict(set)
-    for e in events:
-        fwd[e.src].add(e.dst)
-    # facilities each location's demand is bound for, from the plans' chains
-    bound: dict[int, set[int]] = defaultdict(set)
-    dests_after: dict[int, set[int]] = defaultdict(set)
-    for (u, v) in transitions:
-        if locations[v].kind == "facility":
-            dests_after[u].add(v)
-    # propagate backwards along used transitions until fixed point
-    used_pred: dict[int, set[int]] = defaultdict(set)
-    for (u, v) in transitions:
-        if locations[v].kind == "link":
-            used_pred[v].add(u)
-    stack = [(u, f) for u, fs in dests_after.items() for f in fs]
-    while stack:
-        u, f = stack.pop()
-        if f in bound[u]:
-            continue
-        bound[u].add(f)
-        for p in used_pred.get(u, ()):
-            if locations[p].kind == "link" or p != f:
-                stack.append((p, f))
-    reach_cache: dict[int, set[int]] = {}
-
-    def reach(s: int) -> set[int]:
-        if s not in reach_cache:
-            seen, st = {s}, [s]
-            while st:
-                x = st.pop()
-                for y in fwd.get(x, ()):
-                    if y not in seen and locations[y].kind == "link":
-                        seen.add(y)
-                        st.append(y)
-                    elif locations[y].kind == "facility":
-                        seen.add(y)
-            reach_cache[s] = seen
-        return reach_cache[s]
-
-    by_src: dict[int, list[int]] = defaultdict(list)
-    for i, e in enumerate(events):
-        if e.kind in ("move", "depart"):
-            by_src[e.src].append(i)
-    diverges = []
-    out = list(events)
-    for src in sorted(by_src):
-        targets = bound.get(src, set())
-        if not targets:
-            continue
-        cand = [i for i in by_src[src] if targets <= reach(events[i].dst)]
-        if len(cand) >= 2 and sum(events[i].split for i in cand) > 0:
-            d = len(diverges)
-            diverges.append(Diverge(location=src, events=tuple(cand)))
-            for i in cand:
-                out[i] = replace(out[i], diverge=d)
-    return diverges, out

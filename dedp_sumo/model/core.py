@@ -259,6 +259,7 @@ class Model:
             "diverges": len(self.diverges),
             "signals": len(self.signals),
             "signal_phases": sum(len(s.phases) for s in self.signals),
+            "phases_per_signal": {s.id: len(s.phases) for s in self.signals},
             "step_s": self.time.step_s,
             "horizon_s": self.time.end_s,
             "begin_s": self.time.begin_s,

@@ -1,0 +1,177 @@
+"""The model as tensors: what the inference and the samplers compute with.
+
+Locations are reordered into *buckets* of similar support size (the count of a
+location lives on 0..K_m), so that each bucket's marginals form one dense
+``[n_b, S_b]`` tensor and its kernels one batched matrix product.  All flat
+per-location vectors use the bucketed order; ``order`` maps back to model indices.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from dedp_sumo.model.core import Model
+from dedp_sumo.model.reward import reward_weights
+
+
+@dataclass
+class Bucket:
+    """Locations ``start:stop`` of the flat order, with supports padded to ``size``."""
+
+    start: int
+    stop: int
+    size: int  # number of states (K_max + 1)
+    K: torch.Tensor  # [n] per-location max count
+    log_binom_thin: torch.Tensor  # [S, S] log C(k, s), -inf above the diagonal
+    log_binom_arrive: torch.Tensor  # [n, S, S] log C(K-s, k'-s), -inf where impossible
+    valid: torch.Tensor  # [n, S] bool, k <= K
+
+
+@dataclass
+class CompiledModel:
+    M: int
+    E: int
+    H: int  # steps
+    dt: float
+    order: np.ndarray  # flat position -> model location index
+    position: np.ndarray  # model location index -> flat position
+    buckets: list[Bucket]
+    is_link: torch.Tensor  # [M] bool
+    p_ff: torch.Tensor  # [M] free-flow probability of leaving a link within one step
+    cap_step: torch.Tensor  # [M] vehicles per step a link can send (inf for facilities)
+    storage: torch.Tensor  # [M] vehicles a link holds (inf for facilities)
+    K: torch.Tensor  # [M]
+    src: torch.Tensor  # [E] flat positions
+    dst: torch.Tensor  # [E]
+    split0: torch.Tensor  # [E] demand splits
+    departure: torch.Tensor  # [E] departure control index or -1
+    diverge: torch.Tensor  # [E] diverge index or -1
+    signal_event: torch.Tensor  # [E] bool
+    x0: torch.Tensor  # [M] initial counts
+    reward: torch.Tensor  # [M, H+1] reward per individual
+    n_departures: int
+    n_diverges: int
+    # signals: per green phase (flattened over all signals)
+    phase_signal: torch.Tensor  # [P] signal index of each green phase
+    phase_min: torch.Tensor  # [P] min green share of the cycle
+    phase_max: torch.Tensor  # [P]
+    phase_default: torch.Tensor  # [P] the program's own green share
+    signal_green: torch.Tensor  # [n_signals] share of the cycle that is green time
+    # event -> phase incidence (COO): event e is green during phase p
+    ev_phase_e: torch.Tensor
+    ev_phase_p: torch.Tensor
+    device: torch.device
+    dtype: torch.dtype
+
+    def to_model_order(self, flat: torch.Tensor) -> torch.Tensor:
+        """Reorder a tensor whose first axis is flat order into model order."""
+        return flat[torch.as_tensor(self.position, device=flat.device)]
+
+
+def support_sizes(model: Model) -> np.ndarray:
+    """K_m: the largest count a location can hold.
+
+    Facilities hold at most the agents whose plans use them; links at most their
+    storage, and never more than the population (the truncation is the physical
+    bound, not a guess from observed counts).
+    """
+    users = np.zeros(len(model.locations))
+    for ag in model.agents:
+        for f in {a.facility for a in ag.activities}:
+            users[f] += 1
+    total = max(len(model.agents), 1)
+    K = np.empty(len(model.locations), dtype=np.int64)
+    for i, l in enumerate(model.locations):
+        if l.is_link:
+            K[i] = max(1, min(total, int(math.ceil(l.storage_veh))))
+        else:
+            K[i] = max(1, int(users[i]))
+    return K
+
+
+def _bucket_sizes(K: np.ndarray) -> np.ndarray:
+    """Round supports up to the next power of two (at least 4) to form buckets."""
+    s = np.maximum(4, 2 ** np.ceil(np.log2(K + 1))).astype(np.int64)
+    return s
+
+
+def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.float32) -> CompiledModel:
+    dev = torch.device(device)
+    M = len(model.locations)
+    K = support_sizes(model)
+    sizes = _bucket_sizes(K)
+    order = np.lexsort((np.arange(M), sizes))
+    position = np.empty(M, dtype=np.int64)
+    position[order] = np.arange(M)
+    buckets = []
+    start = 0
+    for size in np.unique(sizes[order]):
+        n = int((sizes == size).sum())
+        Kb = torch.as_tensor(K[order[start:start + n]], device=dev)
+        s = torch.arange(size, device=dev)
+        lg = lambda x: torch.lgamma(x.to(torch.float64) + 1)
+        kk, ss = s[:, None], s[None, :]
+        thin = lg(kk) - lg(ss) - lg((kk - ss).clamp(min=0))
+        thin = torch.where(ss <= kk, thin, torch.tensor(-math.inf, dtype=torch.float64, device=dev))
+        free = (Kb[:, None] - s[None, :])  # [n, S] free slots after s survivors
+        j = s[None, None, :] - s[None, :, None]  # k' - s
+        F = free[:, :, None]
+        arr = lg(F.clamp(min=0)) - lg(j.clamp(min=0)) - lg((F - j).clamp(min=0))
+        ok = (j >= 0) & (j <= F) & (F >= 0)
+        arr = torch.where(ok, arr, torch.tensor(-math.inf, dtype=torch.float64, device=dev))
+        buckets.append(Bucket(start, start + n, int(size), Kb, thin.to(dtype), arr.to(dtype), s[None, :] <= Kb[:, None]))
+        start += n
+
+    locs = [model.locations[i] for i in order]
+    dt = model.time.step_s
+    is_link = torch.tensor([l.is_link for l in locs], device=dev)
+    tff = np.array([l.free_flow_time_s if l.is_link else 0.0 for l in locs])
+    p_ff = np.where(tff > 0, -np.expm1(-dt / np.where(tff > 0, tff, 1.0)), 1.0)
+    cap = np.array([l.flow_capacity_vps * dt if l.is_link else math.inf for l in locs])
+    storage = np.array([l.storage_veh if l.is_link else math.inf for l in locs])
+    ev = model.events
+    src = np.array([position[e.src] for e in ev], dtype=np.int64)
+    dst = np.array([position[e.dst] for e in ev], dtype=np.int64)
+    x0 = np.zeros(M)
+    for ag in model.agents:
+        x0[position[ag.activities[0].facility]] += 1
+    w = reward_weights(model)[order]
+
+    # signals: green phases and their shares of the cycle
+    ph_sig, ph_min, ph_max, ph_def, sig_green = [], [], [], [], []
+    phase_flat: dict[tuple[int, int], int] = {}
+    for si, sp in enumerate(model.signals):
+        cyc = max(sp.cycle_s, 1e-9)
+        green = sp.cycle_s - sp.fixed_time_s
+        sig_green.append(green / cyc)
+        for pi in sp.green_phases:
+            ph = sp.phases[pi]
+            phase_flat[(si, pi)] = len(ph_sig)
+            ph_sig.append(si)
+            ph_min.append(min(ph.min_dur_s, ph.duration_s) / cyc)
+            ph_max.append(max(ph.max_dur_s, ph.duration_s) / cyc)
+            ph_def.append(ph.duration_s / cyc)
+    ev_e, ev_p = [], []
+    for ei, e in enumerate(ev):
+        if e.signal >= 0:
+            for pi in e.phases:
+                if (e.signal, pi) in phase_flat:
+                    ev_e.append(ei)
+                    ev_p.append(phase_flat[(e.signal, pi)])
+    sig_event = np.zeros(len(ev), dtype=bool)
+    sig_event[ev_e] = True
+    f = lambda a, dt_=dtype: torch.as_tensor(np.asarray(a), dtype=dt_, device=dev)
+    i64 = lambda a: torch.as_tensor(np.asarray(a, dtype=np.int64), device=dev)
+    return CompiledModel(
+        M=M, E=len(ev), H=model.time.steps, dt=dt, order=order, position=position, buckets=buckets,
+        is_link=is_link, p_ff=f(p_ff), cap_step=f(cap), storage=f(storage), K=i64(K[order]),
+        src=i64(src), dst=i64(dst), split0=f([e.split for e in ev]),
+        departure=i64([e.departure for e in ev]), diverge=i64([e.diverge for e in ev]),
+        signal_event=torch.as_tensor(sig_event, device=dev), x0=f(x0), reward=f(w),
+        n_departures=len(model.departures), n_diverges=len(model.diverges),
+        phase_signal=i64(ph_sig), phase_min=f(ph_min), phase_max=f(ph_max), phase_default=f(ph_def),
+        signal_green=f(sig_green), ev_phase_e=i64(ev_e), ev_phase_p=i64(ev_p), device=dev, dtype=dtype,
+    )

@@ -1,0 +1,231 @@
+"""Policy evaluation by expectation propagation (paper eqs. 2-3, Algorithm 1).
+
+* :func:`forward_messages` runs the projected kernel forward: alpha_t per location.
+  The neighbour statistics use ``view = alpha x beta`` (normalised) when backward
+  messages are given (EP), and ``alpha`` alone when not (mean field).
+* :func:`backward_messages` runs eq. 3 backwards with each location's own projected
+  kernel: beta_t = q(t) r~_t + T_t beta_{t+1}, where the reward is rescaled into
+  [0, 1] (the duality needs a non-negative reward) and the other components' terms,
+  constant in this location's count, are added as in the paper's mixture over (T, m).
+* :func:`ep_value` is the objective (finite horizon, or discounted with the length
+  prior q(T) = (1 - gamma) gamma^T) as a differentiable torch scalar; its autograd
+  gradient is the exact gradient of the EP objective.  Steps are checkpointed in
+  chunks so memory stays O(M S H) for the marginals alone.
+
+The per-step core (kernel, flows, expected reward) is one function that
+``torch.compile`` fuses into a few kernels for long horizons; tiny models run it
+eagerly.  Both give the same numbers.
+"""
+from __future__ import annotations
+
+import logging
+import os
+from dataclasses import dataclass
+from typing import Callable
+
+import torch
+from torch.utils.checkpoint import checkpoint
+
+from dedp_sumo.inference.compiled import CompiledModel
+from dedp_sumo.inference.kernel import (
+    StepControls,
+    event_flows,
+    initial_marginals,
+    means,
+    propagate,
+    propagate_transposed,
+    signal_event_index,
+)
+
+log = logging.getLogger(__name__)
+
+# denormal floats (tails of binomials) make CPU arithmetic ~10x slower; they carry no
+# probability worth keeping
+torch.set_flush_denormal(True)
+
+#: a policy maps (step index, expected counts [M] in flat order, expected departures so
+#: far per departure control) to controls
+Policy = Callable[[int, torch.Tensor, torch.Tensor], StepControls]
+
+
+@dataclass
+class Objective:
+    """``finite``: sum of rewards over the horizon; ``discounted``: sum gamma^t r_t
+    (the length prior q(T) proportional to gamma^T)."""
+
+    kind: str = "finite"
+    gamma: float = 1.0
+
+    def weights(self, H: int, device, dtype) -> torch.Tensor:
+        t = torch.arange(H + 1, device=device, dtype=dtype)
+        if self.kind == "discounted":
+            return self.gamma ** t
+        return torch.ones_like(t)
+
+
+def _want_compile(cm: CompiledModel, compile: bool | None) -> bool:
+    if compile is not None:
+        return compile
+    env = os.environ.get("DEDP_COMPILE")
+    if env is not None:
+        return env not in ("0", "false", "no")
+    work = sum((b.stop - b.start) * b.size * b.size for b in cm.buckets) * cm.H
+    return work > 5e7
+
+
+class Engine:
+    """Shared machinery for one compiled model: index tables and the step core."""
+
+    def __init__(self, cm: CompiledModel, dep_facility_positions: torch.Tensor, compile: bool | None = None):
+        self.cm = cm
+        self.n_dep = len(dep_facility_positions)
+        dep_ev = torch.nonzero(cm.departure >= 0).flatten()
+        self.dep_events, self.dep_events_ctrl = dep_ev, cm.departure[dep_ev]
+        dep_of_loc = torch.full((cm.M,), -1, dtype=torch.long, device=cm.device)
+        dep_of_loc[dep_facility_positions] = torch.arange(len(dep_facility_positions), device=cm.device)
+        self.dep_of_loc = torch.where(dep_of_loc < 0, torch.full_like(dep_of_loc, len(dep_facility_positions)), dep_of_loc)
+        self.sig_idx = signal_event_index(cm)
+        self._core = self._core_eager
+        if _want_compile(cm, compile):
+            self._core = torch.compile(self._core_eager, dynamic=False)
+            self._compiled = True
+        else:
+            self._compiled = False
+
+    def departed(self, flows: torch.Tensor) -> torch.Tensor:
+        """Expected departures per departure control in one step."""
+        z = torch.zeros(self.n_dep, dtype=flows.dtype, device=flows.device)
+        return z.index_add(0, self.dep_events_ctrl, flows[self.dep_events])
+
+    def step(self, alphas, views, ctrl: StepControls):
+        flows, es, sig = event_flows(self.cm, views, ctrl, self.dep_of_loc, self.sig_idx)
+        return propagate(self.cm, alphas, flows, es, sig), flows
+
+    def _core_eager(self, alphas: tuple, betas: tuple | None, dep_prob, split, green, w):
+        views = list(alphas) if betas is None else _reweighted(alphas, betas)
+        new, flows = self.step(list(alphas), views, StepControls(dep_prob, split, green))
+        m = means(self.cm, new)
+        return tuple(new), flows, self.departed(flows), m, (w * m).sum()
+
+    def core(self, alphas, betas, ctrl: StepControls, w):
+        """One step: (new alphas, flows, departures, means, expected reward)."""
+        args = (tuple(alphas), None if betas is None else tuple(betas), ctrl.dep_prob, ctrl.split, ctrl.green, w)
+        if self._compiled:
+            try:
+                return self._core(*args)
+            except Exception as e:  # no C compiler / unsupported backend: same maths, eagerly
+                log.warning("torch.compile failed (%s); running eagerly", type(e).__name__)
+                self._core, self._compiled = self._core_eager, False
+        return self._core_eager(*args)
+
+
+def begin_pass(policy) -> None:
+    """Let a policy precompute what it shares across steps (e.g. departure curves)."""
+    fn = getattr(policy, "begin_pass", None)
+    if fn is not None:
+        fn()
+
+
+@dataclass
+class Trajectory:
+    alphas: list[list[torch.Tensor]]  # [H+1] x buckets x [n, S]
+    mean: torch.Tensor  # [H+1, M] expected counts (flat order)
+    flows: torch.Tensor  # [H, E] expected events per step
+    departed: torch.Tensor  # [H+1, n_departures] cumulative expected departures
+    value: float
+
+
+def _reweighted(alphas, betas):
+    out = []
+    for a, b in zip(alphas, betas):
+        v = a * b
+        out.append(v / v.sum(-1, keepdim=True).clamp(min=1e-30))
+    return out
+
+
+@torch.no_grad()
+def forward_messages(engine: Engine, policy: Policy, betas=None, objective: Objective | None = None) -> Trajectory:
+    """Forward pass (eq. 2), recording every alpha_t; ``betas`` switches on EP."""
+    cm = engine.cm
+    wt = (objective or Objective()).weights(cm.H, cm.device, cm.dtype)
+    begin_pass(policy)
+    alphas = initial_marginals(cm)
+    m = means(cm, alphas)
+    departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)
+    hist, mean_hist, flow_hist, dep_hist = [alphas], [m], [], [departed]
+    value = (cm.reward[:, 0] * m).sum() * wt[0]
+    for t in range(cm.H):
+        ctrl = policy(t, m, departed)
+        alphas, flows, dep, m, r = engine.core(alphas, betas[t] if betas is not None else None, ctrl, cm.reward[:, t + 1])
+        departed = departed + dep
+        value = value + r * wt[t + 1]
+        hist.append(list(alphas))
+        mean_hist.append(m)
+        flow_hist.append(flows)
+        dep_hist.append(departed)
+    flows = torch.stack(flow_hist) if flow_hist else torch.zeros(0, cm.E, dtype=cm.dtype, device=cm.device)
+    return Trajectory(hist, torch.stack(mean_hist), flows, torch.stack(dep_hist), float(value))
+
+
+@torch.no_grad()
+def backward_messages(engine: Engine, policy: Policy, traj: Trajectory, objective: Objective | None = None) -> list[list[torch.Tensor]]:
+    """Backward messages (eq. 3) per location, with the trajectory's own kernels."""
+    cm = engine.cm
+    wt = (objective or Objective()).weights(cm.H, cm.device, cm.dtype)
+    # rescale rewards into [0, 1] per individual (policy-invariant: population is conserved)
+    lo, hi = float(cm.reward.min()), float(cm.reward.max())
+    span = hi - lo if hi > lo else 1.0
+    q_t = wt / wt.sum()
+
+    def rtilde(t, b):
+        k = torch.arange(b.size, device=cm.device, dtype=cm.dtype)
+        return q_t[t] * (cm.reward[b.start:b.stop, t][:, None] - lo) / span * k[None, :]
+
+    begin_pass(policy)
+    betas: list = [None] * (cm.H + 1)
+    betas[cm.H] = [rtilde(cm.H, b) for b in cm.buckets]
+    for t in range(cm.H - 1, -1, -1):
+        alphas = traj.alphas[t]
+        ctrl = policy(t, traj.mean[t], traj.departed[t])
+        flows, es, sig = event_flows(cm, alphas, ctrl, engine.dep_of_loc, engine.sig_idx)
+        nxt = propagate_transposed(cm, alphas, flows, es, sig, betas[t + 1])
+        betas[t] = [rtilde(t, b) + n for b, n in zip(cm.buckets, nxt)]
+    # add the other components' (count-independent) share of the mixture
+    out = []
+    for t in range(cm.H + 1):
+        exp_own = torch.cat([(a * bt).sum(-1) for a, bt in zip(traj.alphas[t], betas[t])])
+        total = exp_own.sum()
+        out.append([bt + (total - exp_own[b.start:b.stop])[:, None] + 1e-12 for b, bt in zip(cm.buckets, betas[t])])
+    return out
+
+
+def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | None = None, chunk: int = 60) -> torch.Tensor:
+    """The objective as a differentiable scalar (checkpointed every ``chunk`` steps)."""
+    cm = engine.cm
+    wt = (objective or Objective()).weights(cm.H, cm.device, cm.dtype)
+    begin_pass(policy)
+    alphas = initial_marginals(cm)
+    value = (cm.reward[:, 0] * means(cm, alphas)).sum() * wt[0]
+
+    def run(t0: int, t1: int, departed, *flat):
+        al = tuple(flat)
+        m = means(cm, list(al))
+        v = torch.zeros((), dtype=cm.dtype, device=cm.device)
+        for t in range(t0, t1):
+            ctrl = policy(t, m, departed)
+            al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, cm.reward[:, t + 1])
+            departed = departed + dep
+            v = v + r * wt[t + 1]
+        return (v, departed, *al)
+
+    departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)
+    for t0 in range(0, cm.H, chunk):
+        t1 = min(cm.H, t0 + chunk)
+        if torch.is_grad_enabled():
+            res = checkpoint(run, t0, t1, departed, *alphas, use_reentrant=False)
+        else:
+            res = run(t0, t1, departed, *alphas)
+        value = value + res[0]
+        departed = res[1]
+        alphas = list(res[2:])
+    return value

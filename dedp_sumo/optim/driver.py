@@ -1,0 +1,179 @@
+"""The EP optimizer (Algorithm 1): evaluate the policy, improve it, repeat.
+
+The pieces are separate objects that this small driver composes, as in Pyro's
+``infer``: the compiled model (:mod:`dedp_sumo.inference.compiled`), the policy
+(:mod:`dedp_sumo.optim.policies`), the objective and messages
+(:mod:`dedp_sumo.inference.ep`), and a torch optimizer.
+
+Policy improvement:
+
+* ``adam`` (default): gradient ascent on the EP objective; the gradient is the exact
+  derivative of the EP value (autograd through the checkpointed forward pass).
+* ``em``: the EM re-estimate ``c_EM = E_q[N] / E_q[G]`` of each controlled rate, in its
+  preconditioned-gradient form ``theta += lambda * grad log U / E_q[G]`` over-relaxed
+  by ``lambda`` (ep-notes section 3), applied to every parameter.
+"""
+from __future__ import annotations
+
+import math
+import random
+import time
+from dataclasses import asdict, dataclass, field
+from typing import Callable
+
+import numpy as np
+import torch
+
+from dedp_sumo.errors import ConfigError
+from dedp_sumo.inference.compiled import CompiledModel, compile_model
+from dedp_sumo.inference.ep import Engine, Objective, Trajectory, backward_messages, ep_value, forward_messages
+from dedp_sumo.model.core import Model
+from dedp_sumo.optim.policies import CONTROLS, ControlMap, NNPolicy, TablePolicy
+
+
+@dataclass(frozen=True)
+class OptimizeConfig:
+    controls: tuple[str, ...] = CONTROLS
+    policy: str = "table"  # "table" | "nn"
+    epochs: int | None = None  # None: until converged, at most max_epochs
+    max_epochs: int = 200
+    seed: int = 0
+    device: str = "cpu"
+    method: str = "adam"  # "adam" | "em"
+    lr: float = 0.1
+    em_relaxation: float = 2.0
+    inference: str = "ep"  # "ep" (forward x backward reweighting) | "meanfield"
+    ep_refresh: int = 10  # epochs between backward-message refreshes
+    objective: str = "finite"
+    gamma: float = 1.0
+    route_interval_s: float = 900.0
+    signal_interval_s: float = 900.0
+    departure_interval_s: float | None = None
+    converge_window: int = 10
+    converge_tol: float = 1e-3  # relative gain over the window, per agent and episode
+
+    def validate(self) -> None:
+        bad = [c for c in self.controls if c not in CONTROLS]
+        if bad:
+            raise ConfigError(f"--controls: unknown control(s) {', '.join(bad)}; choose from {', '.join(CONTROLS)}")
+        if self.policy not in ("table", "nn"):
+            raise ConfigError(f"--policy {self.policy}: choose table or nn")
+        if self.method not in ("adam", "em"):
+            raise ConfigError(f"--method {self.method}: choose adam or em")
+        if self.inference not in ("ep", "meanfield"):
+            raise ConfigError(f"--inference {self.inference}: choose ep or meanfield")
+        if self.epochs is not None and self.epochs < 0:
+            raise ConfigError("--epochs must be >= 0")
+        if self.device.startswith("cuda") and not torch.cuda.is_available():
+            raise ConfigError(f"--device {self.device}: CUDA is not available on this machine; use --device cpu")
+
+
+def seed_everything(seed: int) -> None:
+    random.seed(seed)
+    np.random.seed(seed)
+    torch.manual_seed(seed)
+
+
+class EPOptimizer:
+    """State of one optimisation run; ``epoch()`` does one evaluate+improve step."""
+
+    def __init__(self, model: Model, config: OptimizeConfig):
+        config.validate()
+        self.model, self.config = model, config
+        seed_everything(config.seed)
+        self.cm: CompiledModel = compile_model(model, device=config.device)
+        pos = torch.as_tensor([int(self.cm.position[d.facility]) for d in model.departures], dtype=torch.long, device=self.cm.device)
+        self.engine = Engine(self.cm, pos)
+        self.cmap = ControlMap(model, self.cm, config.controls, config.route_interval_s, config.signal_interval_s, config.departure_interval_s)
+        self.policy = TablePolicy(self.cmap) if config.policy == "table" else NNPolicy(self.cmap)
+        self.params = [p for p in self.policy.parameters() if p.requires_grad]
+        self.objective = Objective(config.objective, config.gamma)
+        self.opt = torch.optim.Adam(self.params, lr=config.lr) if self.params else None
+        self.betas = None
+        self.epoch_index = 0
+        self.history: list[dict] = []
+        self.population = max(1.0, float(self.cm.x0.sum()))
+        # a constant per individual and step that makes every reward non-negative;
+        # it leaves the argmax unchanged because the population is conserved
+        self.shift = max(0.0, -float(self.cm.reward.min())) * self.population * (self.cm.H + 1)
+
+    # -- evaluation --------------------------------------------------------------
+    def evaluate(self) -> Trajectory:
+        with torch.no_grad():
+            return forward_messages(self.engine, self.policy, self.betas, self.objective)
+
+    def refresh_messages(self) -> None:
+        if self.config.inference != "ep":
+            return
+        traj = forward_messages(self.engine, self.policy, self.betas, self.objective)
+        self.betas = backward_messages(self.engine, self.policy, traj, self.objective)
+
+    # -- improvement -------------------------------------------------------------
+    def epoch(self) -> float:
+        t0 = time.perf_counter()
+        if self.config.inference == "ep" and self.epoch_index % max(1, self.config.ep_refresh) == 0:
+            self.refresh_messages()
+        value = ep_value(self.engine, self.policy, self.betas, self.objective)
+        if self.params:
+            for p in self.params:
+                p.grad = None
+            (-value / self.population).backward()
+            if self.config.method == "adam":
+                self.opt.step()
+            else:
+                self._em_step(float(value))
+        v = float(value)
+        self.history.append({"epoch": self.epoch_index, "value": v, "wall_s": time.perf_counter() - t0})
+        self.epoch_index += 1
+        return v
+
+    @torch.no_grad()
+    def _em_step(self, value: float) -> None:
+        # grad log U = grad U / U with the shifted (positive) objective; the exposure
+        # E_q[G] per parameter is approximated by the population (per-agent scaling)
+        u = value + self.shift
+        lam = self.config.em_relaxation
+        for p in self.params:
+            g = -p.grad * self.population / u  # d log U / d theta
+            p.add_(lam * g * self.population / max(1.0, float(self.cm.H)) * 10.0)
+
+    def converged(self) -> bool:
+        w = self.config.converge_window
+        if len(self.history) <= w:
+            return False
+        now, before = self.history[-1]["value"], self.history[-1 - w]["value"]
+        scale = max(abs(before), self.population)
+        return (now - before) / scale < self.config.converge_tol
+
+    # -- checkpoints -------------------------------------------------------------
+    def state_dict(self) -> dict:
+        return {
+            "epoch": self.epoch_index,
+            "history": self.history,
+            "policy": self.policy.state_dict(),
+            "opt": self.opt.state_dict() if self.opt else None,
+            "betas": self.betas,
+            "rng": {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "python": random.getstate()},
+            "config": asdict(self.config),
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.epoch_index = state["epoch"]
+        self.history = list(state["history"])
+        self.policy.load_state_dict(state["policy"])
+        if self.opt and state["opt"]:
+            self.opt.load_state_dict(state["opt"])
+        self.betas = state["betas"]
+        torch.set_rng_state(state["rng"]["torch"])
+        np.random.set_state(state["rng"]["numpy"])
+        random.setstate(state["rng"]["python"])
+
+    def run(self, on_epoch: Callable[["EPOptimizer"], None] | None = None) -> None:
+        cfg = self.config
+        target = cfg.epochs if cfg.epochs is not None else cfg.max_epochs
+        while self.epoch_index < target:
+            self.epoch()
+            if on_epoch:
+                on_epoch(self)
+            if cfg.epochs is None and self.converged():
+                break

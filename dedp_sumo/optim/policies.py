@@ -1,0 +1,214 @@
+"""Policies: time-varying tables of rates, or a neural network ``a_t = mu(s_t; theta)``.
+
+Both map (step, expected counts, departures so far) to :class:`StepControls` and
+start from the scenario's own schedule, splits and signal programs, so epoch 0
+evaluates the ``original`` policy.
+
+Departures are controlled the way SUMO releases them: each facility has a planned
+cumulative departure curve ``P(t)`` (its agents' departure times); in each step the
+backlog ``P(t+1) - departed`` leaves, as far as people are there.  So the per-person
+departure probability (the event rate) is ``min(1, backlog / present)``, a function
+of the state, and a learned curve is exactly a list of SUMO departure times.  The
+curve is parameterised by logits over the control intervals (a softmax).
+Parameters live in unconstrained space: departure-time logits, split logits per
+diverge and green-time logits per signal.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+from torch import nn
+
+from dedp_sumo.inference.compiled import CompiledModel
+from dedp_sumo.inference.kernel import StepControls
+from dedp_sumo.model.core import Model
+from dedp_sumo.model.schedule import planned_departures
+
+CONTROLS = ("departures", "routes", "signals")
+MIN_SHARE = 0.02  # unused alternatives start slightly open so their gradient is alive
+#: share of a facility's departures spread evenly over the day in the initial curve,
+#: so that every interval's logit has a gradient
+CURVE_FLOOR = 1e-3
+
+
+def _segment_softmax(logits: torch.Tensor, seg: torch.Tensor, n: int) -> torch.Tensor:
+    # the shift only guards exp against overflow; softmax is invariant to it, so it
+    # carries no gradient
+    with torch.no_grad():
+        mx = torch.full((n,) + logits.shape[1:], -math.inf, dtype=logits.dtype, device=logits.device)
+        mx = mx.scatter_reduce(0, seg.view(-1, *([1] * (logits.dim() - 1))).expand_as(logits), logits, "amax", include_self=True)
+    e = torch.exp(logits - mx[seg])
+    z = torch.zeros((n,) + logits.shape[1:], dtype=logits.dtype, device=logits.device).index_add(0, seg, e)
+    return e / z[seg]
+
+
+class ControlMap(nn.Module):
+    """Turns unconstrained parameters into rates, splits and green shares."""
+
+    def __init__(self, model: Model, cm: CompiledModel, controls=CONTROLS, route_interval_s=900.0, signal_interval_s=900.0, departure_interval_s=None):
+        super().__init__()
+        self.cm = cm
+        self.controls = tuple(controls)
+        H, dt = cm.H, cm.dt
+        self.dep_interval = max(1, int(round((departure_interval_s or dt) / dt)))
+        self.route_interval = max(1, int(round(route_interval_s / dt)))
+        self.signal_interval = max(1, int(round(signal_interval_s / dt)))
+        f = lambda a: torch.as_tensor(np.asarray(a), dtype=cm.dtype, device=cm.device)
+        nd = math.ceil(H / self.dep_interval)
+        counts = np.zeros((len(model.departures), nd))
+        tg = model.time
+        for c, spells in enumerate(planned_departures(model)):
+            for _, dep in spells:
+                step = int(np.clip((dep - tg.begin_s) // tg.step_s, 0, H - 1))
+                counts[c, step // self.dep_interval] += 1
+        total = counts.sum(1)
+        floor = CURVE_FLOOR * np.maximum(total, 1)[:, None] / nd
+        self.register_buffer("dep_total", f(total))
+        self.register_buffer("base_dep_logit", f(np.log(counts + floor)))
+        fac_pos = [int(cm.position[d.facility]) for d in model.departures]
+        self.register_buffer("dep_pos", torch.as_tensor(fac_pos, dtype=torch.long, device=cm.device))
+        self._curve = None
+        div = cm.diverge
+        self.div_events = torch.nonzero(div >= 0).flatten()
+        self.div_seg = div[self.div_events]
+        s0 = cm.split0[self.div_events]
+        total = torch.zeros(cm.n_diverges, dtype=cm.dtype, device=cm.device).index_add(0, self.div_seg, s0)
+        self.register_buffer("div_total", total)
+        share = s0 / total[self.div_seg].clamp(min=1e-30)
+        share = share.clamp(min=MIN_SHARE)
+        self.register_buffer("base_div_logit", torch.log(share))
+        # signals: g = min + (avail - sum(min)) * softmax
+        P = len(cm.phase_signal)
+        nsig = len(cm.signal_green)
+        self.nsig = nsig
+        if P:
+            mins = torch.zeros(nsig, dtype=cm.dtype, device=cm.device).index_add(0, cm.phase_signal, cm.phase_min)
+            free = (cm.signal_green - mins).clamp(min=1e-9)
+            extra = ((cm.phase_default - cm.phase_min) / free[cm.phase_signal]).clamp(min=1e-3)
+            self.register_buffer("sig_free", free)
+            self.register_buffer("base_sig_logit", torch.log(extra))
+        else:
+            self.register_buffer("sig_free", torch.zeros(0, dtype=cm.dtype))
+            self.register_buffer("base_sig_logit", torch.zeros(0, dtype=cm.dtype))
+
+    def n_intervals(self, kind: str) -> int:
+        iv = {"departures": self.dep_interval, "routes": self.route_interval, "signals": self.signal_interval}[kind]
+        return math.ceil(self.cm.H / iv)
+
+    def set_curve(self, dep_logit: torch.Tensor) -> None:
+        """Planned cumulative departures at the end of every step: [n_dep, H]."""
+        w = torch.softmax(dep_logit, dim=1) * self.dep_total[:, None]
+        cum = torch.cumsum(w, dim=1)
+        self._curve = torch.repeat_interleave(cum, self.dep_interval, dim=1)[:, : self.cm.H] if self.dep_interval > 1 else cum
+
+    def backlog_fraction(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> torch.Tensor:
+        present = mean[self.dep_pos]
+        due = self._curve[:, t] - departed
+        return torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
+
+    def to_controls(self, dep_prob: torch.Tensor, div_logit: torch.Tensor, sig_logit: torch.Tensor) -> StepControls:
+        cm = self.cm
+        split = cm.split0 if div_logit.dim() == 1 else cm.split0[:, None].expand(-1, div_logit.shape[1])
+        if self.div_events.numel():
+            tot = self.div_total[self.div_seg]
+            sh = _segment_softmax(div_logit, self.div_seg, cm.n_diverges) * (tot if div_logit.dim() == 1 else tot[:, None])
+            split = split.index_put((self.div_events,), sh)
+        if sig_logit.numel():
+            soft = _segment_softmax(sig_logit, cm.phase_signal, self.nsig)
+            col = (lambda x: x) if sig_logit.dim() == 1 else (lambda x: x[:, None])
+            green = torch.minimum(col(cm.phase_min) + col(self.sig_free[cm.phase_signal]) * soft, col(cm.phase_max))
+        else:
+            green = cm.phase_default
+        return StepControls(dep_prob=dep_prob, split=split, green=green)
+
+
+class TablePolicy(nn.Module):
+    """A time-varying table: one parameter per control and control interval."""
+
+    def __init__(self, cmap: ControlMap):
+        super().__init__()
+        self.cmap = cmap
+        z = lambda base, n: nn.Parameter(torch.zeros(base.shape[0], n, dtype=base.dtype, device=base.device))
+        self.dep = z(cmap.base_dep_logit, cmap.base_dep_logit.shape[1])
+        self.div = z(cmap.base_div_logit, cmap.n_intervals("routes"))
+        self.sig = z(cmap.base_sig_logit, cmap.n_intervals("signals"))
+        for name, kind in (("dep", "departures"), ("div", "routes"), ("sig", "signals")):
+            getattr(self, name).requires_grad_(kind in cmap.controls)
+
+    def begin_pass(self) -> None:
+        """Map every interval's parameters to splits and green shares once per pass."""
+        c = self.cmap
+        c.set_curve(c.base_dep_logit + self.dep)
+        ctl = c.to_controls(c.dep_total, c.base_div_logit[:, None] + self.div, c.base_sig_logit[:, None] + self.sig)
+        self._split, self._green = ctl.split, ctl.green
+
+    def forward(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> StepControls:
+        c = self.cmap
+        split = self._split[:, t // c.route_interval] if self._split.dim() == 2 else self._split
+        green = self._green[:, t // c.signal_interval] if self._green.dim() == 2 else self._green
+        return StepControls(c.backlog_fraction(t, mean, departed), split, green)
+
+
+class NNPolicy(nn.Module):
+    """``a_t = mu(s_t; theta)``: an MLP of the state (expected counts at facilities,
+    vehicles on roads, time of day) whose outputs offset the scenario's own controls.
+
+    The last layer starts at zero, so the initial policy is the original one.  The
+    base schedule enters as an input so one network serves the whole day.
+    """
+
+    def __init__(self, cmap: ControlMap, hidden: int = 64, layers: int = 4):
+        super().__init__()
+        self.cmap = cmap
+        cm = cmap.cm
+        self.fac = torch.nonzero(~cm.is_link).flatten()
+        self.pop = float(cm.x0.sum().clamp(min=1))
+        n_in = 4 + len(self.fac)
+        self.n_dep = cmap.base_dep_logit.shape[0] if "departures" in cmap.controls else 0
+        self.n_div = cmap.base_div_logit.shape[0] if "routes" in cmap.controls else 0
+        self.n_sig = cmap.base_sig_logit.shape[0] if "signals" in cmap.controls else 0
+        n_out = max(1, self.n_dep + self.n_div + self.n_sig)
+        mods: list[nn.Module] = []
+        d = n_in
+        for _ in range(layers - 1):
+            mods += [nn.Linear(d, hidden), nn.Tanh()]
+            d = hidden
+        last = nn.Linear(d, n_out)
+        nn.init.zeros_(last.weight)
+        nn.init.zeros_(last.bias)
+        mods.append(last)
+        self.net = nn.Sequential(*mods).to(device=cm.device, dtype=cm.dtype)
+
+    def features(self, t: int, mean: torch.Tensor) -> torch.Tensor:
+        cm = self.cmap.cm
+        tod = 2 * math.pi * (t * cm.dt) / 86400.0
+        on_road = mean[cm.is_link].sum() / self.pop
+        head = torch.stack([
+            torch.tensor(math.sin(tod), dtype=cm.dtype, device=cm.device),
+            torch.tensor(math.cos(tod), dtype=cm.dtype, device=cm.device),
+            torch.tensor(t / max(cm.H, 1), dtype=cm.dtype, device=cm.device),
+            on_road,
+        ])
+        return torch.cat([head, mean[self.fac] / self.pop])
+
+    def begin_pass(self) -> None:
+        self.cmap.set_curve(self.cmap.base_dep_logit)
+
+    def forward(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> StepControls:
+        c = self.cmap
+        out = self.net(self.features(t, mean))
+        d = c.backlog_fraction(t, mean, departed)
+        v, s = c.base_div_logit, c.base_sig_logit
+        i = 0
+        if self.n_dep:
+            f = d.clamp(1e-6, 1 - 1e-6)
+            d = torch.sigmoid(torch.log(f) - torch.log1p(-f) + out[: self.n_dep])
+            i = self.n_dep
+        if self.n_div:
+            v = v + out[i : i + self.n_div]
+            i += self.n_div
+        if self.n_sig:
+            s = s + out[i : i + self.n_sig]
+        return c.to_controls(d, v, s)

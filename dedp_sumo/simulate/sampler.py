@@ -1,0 +1,204 @@
+"""Monte Carlo: a vectorised discrete-time sampler of the exact DEDP dynamics.
+
+:class:`Sampler` draws one step of the dynamics of :mod:`dedp_sumo.simulate.dynamics`
+for a batch of runs at once (torch, seeded with a ``torch.Generator``):
+
+* the leavers per event are multinomial per location, drawn as a chain of
+  conditional binomials over the location's events (``torch.binomial``), batched over
+  runs and over locations;
+* the bound-``K`` resolution (step 5) is done per run where it is needed (rare: only
+  a link whose storage is below the population, or a facility that receives more
+  individuals than use it, can overflow), choosing the returned arrivals uniformly at
+  random (``torch.randperm`` with the same generator).
+
+:meth:`Sampler.step` is the reusable one-step simulator (e.g. for a policy-gradient
+baseline; :func:`dedp_sumo.simulate.dynamics.transition_log_prob` gives the
+log-likelihood of its ``proposed`` draws).  :func:`sample_trajectories` runs a policy
+over the horizon: an open-loop policy (``t -> StepControls``) is called once per step,
+a closed-loop one per run with the run's own counts and cumulative departures (or once
+with the whole batch, ``batched_policy=True``, when it accepts ``[R, M]`` /
+``[R, n_dep]`` and returns batched controls).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import torch
+
+from dedp_sumo.inference.compiled import CompiledModel
+from dedp_sumo.inference.ep import Engine, Objective, begin_pass
+from dedp_sumo.inference.kernel import StepControls
+from dedp_sumo.simulate.dynamics import event_rates, move_counts, open_loop_of, stack_controls
+
+
+@dataclass
+class StepOutcome:
+    x: torch.Tensor  # [R, M] counts after the step
+    departed: torch.Tensor  # [R, n_dep] cumulative departures after the step
+    events: torch.Tensor  # [R, E] realised events (after the bound-K resolution)
+    proposed: torch.Tensor  # [R, E] multinomial draws before the resolution
+
+
+@dataclass
+class SampleResult:
+    mean: torch.Tensor  # [H+1, M] Monte Carlo mean counts (flat order)
+    std: torch.Tensor  # [H+1, M] per-run standard deviation (not the standard error)
+    reward: torch.Tensor  # [R] per-run total (weighted) reward
+    departed: torch.Tensor  # [R, n_dep] per-run cumulative departures at the end
+    runs: int
+    counts: torch.Tensor | None = None  # [R, H+1, M] when kept
+    events: torch.Tensor | None = None  # [H, E] mean realised events per step
+
+    @property
+    def se(self) -> torch.Tensor:
+        """Standard error of :attr:`mean`."""
+        return self.std / math.sqrt(max(self.runs, 1))
+
+    @property
+    def value(self) -> float:
+        return float(self.reward.mean())
+
+    @property
+    def value_se(self) -> float:
+        return float(self.reward.std(unbiased=True) / math.sqrt(max(self.runs, 1))) if self.runs > 1 else math.nan
+
+
+class Sampler:
+    """One batched step of the exact dynamics (see the module doc)."""
+
+    def __init__(self, cm: CompiledModel, engine: Engine, generator: torch.Generator | None = None):
+        self.cm, self.engine = cm, engine
+        self.gen = generator
+        self.K = cm.K.to(cm.dtype)
+        # events grouped by their rank among their source's events: within one group
+        # every source appears once, so a group is one batched binomial draw
+        src = cm.src.tolist()
+        rank, seen = [], {}
+        for v, s in enumerate(src):
+            rank.append(seen.get(s, 0))
+            seen[s] = rank[-1] + 1
+        self.groups = [torch.as_tensor([v for v in range(cm.E) if rank[v] == r], dtype=torch.long, device=cm.device)
+                       for r in range(max(rank, default=-1) + 1)]
+        self.in_ev = [[v for v in range(cm.E) if int(cm.dst[v]) == j] for j in range(cm.M)]
+        self.src_l, self.dst_l, self.K_l = src, cm.dst.tolist(), cm.K.tolist()
+
+    def initial(self, runs: int):
+        x = self.cm.x0.round().to(self.cm.dtype)[None, :].repeat(runs, 1)
+        d = torch.zeros(runs, self.engine.n_dep, dtype=self.cm.dtype, device=self.cm.device)
+        return x, d
+
+    @torch.no_grad()
+    def step(self, x: torch.Tensor, departed: torch.Tensor, t: int, controls: StepControls) -> StepOutcome:
+        """Draw one step for every run: ``x`` [R, M], ``departed`` [R, n_dep]; ``controls``
+        shared ([n]) or per run ([R, n]).  ``t`` is the step index (for the record)."""
+        cm = self.cm
+        r = event_rates(cm, self.engine.dep_of_loc, x, controls)
+        q = r.q.to(x.dtype)
+        R = x.shape[0]
+        n = torch.zeros(R, cm.E, dtype=x.dtype, device=x.device)
+        remaining = x.clone()
+        mass = torch.ones_like(x)
+        for v in self.groups:
+            s = cm.src[v]
+            qv = q[:, v]
+            prob = torch.where(mass[:, s] > 0, qv / mass[:, s].clamp(min=1e-30), torch.zeros_like(qv)).clamp(0.0, 1.0)
+            draw = torch.binomial(remaining[:, s].contiguous(), prob.contiguous(), generator=self.gen)
+            n[:, v] = draw
+            remaining[:, s] = remaining[:, s] - draw
+            mass[:, s] = (mass[:, s] - qv).clamp(min=0.0)
+        proposed = n
+        leave, arrive = move_counts(cm, n)
+        new = x - leave + arrive
+        over = (new > self.K[None, :]).any(1)
+        if bool(over.any()):
+            n = n.clone()
+            for i in torch.nonzero(over).flatten().tolist():
+                n[i] = self._resolve(x[i], n[i])
+            leave, arrive = move_counts(cm, n)
+            new = x - leave + arrive
+        dep = torch.zeros_like(departed).index_add(1, self.engine.dep_events_ctrl, n[:, self.engine.dep_events])
+        return StepOutcome(x=new, departed=departed + dep, events=n, proposed=proposed)
+
+    def _resolve(self, x: torch.Tensor, n: torch.Tensor) -> torch.Tensor:
+        """Step 5 for one run: send back arrivals uniformly at random until no location
+        exceeds its bound (lowest flat index first, as the exact oracle enumerates)."""
+        nl = [int(v) for v in n.tolist()]
+        new = [int(v) for v in x.tolist()]
+        for v, c in enumerate(nl):
+            new[self.src_l[v]] -= c
+            new[self.dst_l[v]] += c
+        while True:
+            over = [j for j in range(self.cm.M) if new[j] > self.K_l[j]]
+            if not over:
+                break
+            j = over[0]
+            e = new[j] - self.K_l[j]
+            evs = [v for v in self.in_ev[j] if nl[v] > 0]
+            labels = [v for v in evs for _ in range(nl[v])]
+            pick = torch.randperm(len(labels), generator=self.gen)[:e].tolist()
+            for k in pick:
+                v = labels[k]
+                nl[v] -= 1
+                new[j] -= 1
+                new[self.src_l[v]] += 1
+        return torch.as_tensor(nl, dtype=n.dtype, device=n.device)
+
+
+def _controls_for(policy, ol, t, x, departed, batched: bool) -> StepControls:
+    if ol is not None:
+        return ol(t)
+    if batched:
+        return policy(t, x, departed)
+    return stack_controls([policy(t, x[i], departed[i]) for i in range(x.shape[0])])
+
+
+@torch.no_grad()
+def sample_trajectories(cm: CompiledModel, engine: Engine, policy, runs: int, seed: int = 0, device=None,
+                        objective: Objective | None = None, *, keep: bool = False, open_loop: bool | None = None,
+                        batched_policy: bool = False) -> SampleResult:
+    """Sample ``runs`` trajectories of the exact dynamics under ``policy``.
+
+    ``policy``: a policy ``(t, x_flat, departed) -> StepControls`` (closed loop, called
+    per run with its own state, or once per step with the batch when
+    ``batched_policy``) or an open-loop callable ``t -> StepControls``.  ``device``
+    defaults to the compiled model's.  ``keep`` stores every run's counts
+    ([runs, H+1, M]); otherwise only the mean and standard deviation are accumulated.
+    The per-run reward is ``sum_t w_t sum_m reward[m, t] x_m,t`` with the objective's
+    weights (the same quantity as ``ep_value``).
+    """
+    dev = torch.device(device) if device is not None else cm.device
+    if dev != cm.device:
+        raise ValueError(f"sample_trajectories: the compiled model lives on {cm.device}, not {dev}; compile it there")
+    gen = torch.Generator(device=dev)
+    gen.manual_seed(seed)
+    obj = objective or Objective()
+    wt = obj.weights(cm.H, dev, torch.float64)
+    reward_w = cm.reward.to(torch.float64)
+    ol = open_loop_of(policy, open_loop)
+    begin_pass(policy)
+    sampler = Sampler(cm, engine, gen)
+    x, departed = sampler.initial(runs)
+    xs = x.to(torch.float64)
+    s1 = [xs.sum(0)]
+    s2 = [(xs * xs).sum(0)]
+    total = wt[0] * (xs @ reward_w[:, 0])
+    kept = [x.clone()] if keep else None
+    ev_sum = []
+    for t in range(cm.H):
+        ctrl = _controls_for(policy, ol, t, x, departed, batched_policy)
+        out = sampler.step(x, departed, t, ctrl)
+        x, departed = out.x, out.departed
+        xs = x.to(torch.float64)
+        s1.append(xs.sum(0))
+        s2.append((xs * xs).sum(0))
+        ev_sum.append(out.events.to(torch.float64).sum(0))
+        total = total + wt[t + 1] * (xs @ reward_w[:, t + 1])
+        if keep:
+            kept.append(x.clone())
+    S1, S2 = torch.stack(s1), torch.stack(s2)
+    mean = S1 / runs
+    var = ((S2 - runs * mean * mean) / max(runs - 1, 1)).clamp(min=0.0)
+    return SampleResult(mean=mean, std=var.sqrt(), reward=total, departed=departed, runs=runs,
+                        counts=torch.stack(kept, 1) if keep else None,
+                        events=torch.stack(ev_sum) / runs if ev_sum else None)

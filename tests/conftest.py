@@ -1,0 +1,125 @@
+"""Shared test fixtures and helpers.
+
+* :func:`find_sumo_home` / :func:`sumo_binary`: locate SUMO (``$SUMO_HOME`` or the
+  eclipse-sumo wheel); the ``sumo_home`` fixture skips a test when SUMO is missing.
+* :func:`netgenerate`, :func:`netconvert_plain`: small networks for tests.
+* :func:`run_cli`: call ``dedp_sumo.cli.main`` and return (exit code, stdout, stderr).
+* :func:`libsumo_tls`: load a scenario with libsumo in a subprocess (libsumo runs one
+  simulation per process) and report the traffic lights SUMO runs.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+from typing import Sequence
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def find_sumo_home() -> Path | None:
+    """``$SUMO_HOME`` if it has a bin/ folder, else the eclipse-sumo wheel's, else None."""
+    env = os.environ.get("SUMO_HOME")
+    if env and (Path(env) / "bin").is_dir():
+        return Path(env)
+    try:
+        import sumo  # eclipse-sumo wheel
+    except ImportError:
+        return None
+    home = Path(sumo.SUMO_HOME)
+    return home if (home / "bin").is_dir() else None
+
+
+def sumo_binary(name: str) -> str | None:
+    """Path of a SUMO executable (sumo, netconvert, netgenerate, duarouter, ...) or None."""
+    home = find_sumo_home()
+    if home is not None and (home / "bin" / name).is_file():
+        return str(home / "bin" / name)
+    return shutil.which(name)
+
+
+def sumo_env() -> dict:
+    home = find_sumo_home()
+    return {**os.environ, "SUMO_HOME": str(home)} if home else dict(os.environ)
+
+
+@pytest.fixture(scope="session")
+def sumo_home() -> Path:
+    """SUMO_HOME; skips the test when SUMO is not installed."""
+    home = find_sumo_home()
+    if home is None or sumo_binary("sumo") is None:
+        pytest.skip("SUMO is not installed (no SUMO_HOME, no eclipse-sumo wheel)")
+    return home
+
+
+def _require(name: str) -> str:
+    exe = sumo_binary(name)
+    if exe is None:
+        pytest.skip(f"SUMO binary {name} not found")
+    return exe
+
+
+def netgenerate(out: Path, *args: str) -> Path:
+    """Run ``netgenerate args -o out`` (quiet; seeded by the caller's args)."""
+    subprocess.run([_require("netgenerate"), *args, "-o", str(out), "--no-warnings", "true"], check=True,
+                   env=sumo_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return out
+
+
+def netconvert_plain(out: Path, nodes: str, edges: str, *args: str) -> Path:
+    """Build a net from plain-XML node and edge definitions (the element lines only)."""
+    nod = out.with_suffix(".nod.xml")
+    edg = out.with_suffix(".edg.xml")
+    nod.write_text(f"<nodes>\n{textwrap.dedent(nodes)}\n</nodes>\n")
+    edg.write_text(f"<edges>\n{textwrap.dedent(edges)}\n</edges>\n")
+    subprocess.run([_require("netconvert"), "--node-files", str(nod), "--edge-files", str(edg), "-o", str(out),
+                    "--no-warnings", "true", *args], check=True, env=sumo_env(), stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    return out
+
+
+def run_cli(argv: Sequence[str], capsys) -> tuple[int, str, str]:
+    """``dedp_sumo.cli.main(argv)`` -> (exit code, stdout, stderr)."""
+    from dedp_sumo.cli import main
+
+    capsys.readouterr()
+    rc = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+_TLS_SCRIPT = r"""
+import json, sys
+import libsumo as traci
+traci.start(["sumo", *sys.argv[1:], "--no-step-log", "true", "--no-warnings", "true", "--duration-log.disable", "true"])
+out = {}
+for t in traci.trafficlight.getIDList():
+    prog = traci.trafficlight.getProgram(t)
+    lg = [l for l in traci.trafficlight.getAllProgramLogics(t) if l.programID == prog]
+    out[t] = {"program": prog, "phases": len(lg[0].phases) if lg else 0, "type": lg[0].type if lg else -1,
+              "states": [p.state for p in lg[0].phases] if lg else []}
+traci.close()
+print("TLS-JSON " + json.dumps(out))
+"""
+
+#: libsumo.TrafficLightType values of the signals SUMO builds itself (no tlLogic)
+RAIL_TLS_TYPES = (1, 2)  # RAIL_SIGNAL, RAIL_CROSSING
+
+
+def libsumo_tls(args: Sequence[str], cwd: Path | None = None, timeout: float = 120) -> dict[str, dict]:
+    """Load a scenario with libsumo (``args`` as for sumo, e.g. ``["-c", cfg]``) in a
+    subprocess; returns {tls id: {"program", "phases", "type", "states"}} of the
+    programs SUMO runs at the start."""
+    pytest.importorskip("libsumo")
+    res = subprocess.run([sys.executable, "-c", _TLS_SCRIPT, *map(str, args)], cwd=cwd, env=sumo_env(),
+                         capture_output=True, text=True, timeout=timeout)
+    for line in res.stdout.splitlines():
+        if line.startswith("TLS-JSON "):
+            return json.loads(line[len("TLS-JSON "):])
+    raise AssertionError(f"libsumo could not load {list(args)}: rc={res.returncode}\n{res.stdout[-2000:]}\n{res.stderr[-2000:]}")

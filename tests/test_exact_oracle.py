@@ -1,0 +1,322 @@
+"""EP / mean-field inference against the exact oracle on tiny models (N = 3).
+
+The exact oracle (:mod:`dedp_sumo.simulate.exact`) propagates the full joint
+distribution of the DEDP dynamics (:mod:`dedp_sumo.simulate.dynamics`).  The EP kernel
+is the mean-field / EP projection of the same dynamics, so
+
+* with linear rates (no min() binds) its expected counts are exact: tolerance 1e-4,
+  float64 rounding is ~1e-14 (measured 7e-15);
+* with saturating rates they differ by a small amount (mean-field error);
+* its gradient must point the way the exact gradient does.
+
+Open-loop policies (:class:`OpenLoopTable`) are used wherever EP and exact must agree
+exactly: a closed-loop policy evaluated at the expected state (EP) differs from the
+same policy evaluated per state (exact) whenever it is nonlinear.
+"""
+from __future__ import annotations
+
+import torch
+import pytest
+
+from dedp_sumo.inference.compiled import compile_model
+from dedp_sumo.inference.ep import Engine, backward_messages, ep_value, forward_messages
+from dedp_sumo.inference.kernel import event_flows, own_kernels
+from dedp_sumo.model.build import RawMovement, RawPlan, build_model
+from dedp_sumo.model.core import Scoring, TimeGrid
+from dedp_sumo.optim.policies import ControlMap, TablePolicy
+from dedp_sumo.simulate.dynamics import OpenLoopTable, as_policy, transition_log_prob
+from dedp_sumo.simulate.exact import exact_chain
+
+from models import chain_model, link, parallel_routes_model, signal_model, trips
+
+F64 = torch.float64
+
+
+def setup(model, dtype=F64, controls=("departures", "routes", "signals")):
+    cm = compile_model(model, dtype=dtype)
+    pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long)
+    eng = Engine(cm, pos)
+    # one route / signal parameter for the whole horizon, departures per 5 steps
+    cmap = ControlMap(model, cm, controls, route_interval_s=1e9, signal_interval_s=1e9,
+                      departure_interval_s=5 * model.time.step_s)
+    return cm, eng, cmap
+
+
+def diverge_model(n1=2, n2=1, steps=30, step_s=1.0, cap=(1000.0,) * 4, storage=1000.0,
+                  length=(10.0, 20.0, 20.0, 10.0), speed=(2.0, 4.0, 2.0, 2.0)):
+    """o -> in -> {r1, r2} -> out -> d (M = 6): n1 agents planned via r1, n2 via r2."""
+    ids = ("in", "r1", "r2", "out")
+    links = [link(i, length[j], speed[j], cap[j], storage=storage) for j, i in enumerate(ids)]
+    mv = [RawMovement("in", "r1"), RawMovement("in", "r2"), RawMovement("r1", "out"), RawMovement("r2", "out")]
+    plans = trips(n1, ["in", "r1", "out"]) + [RawPlan(f"u{i}", p.activities, p.legs)
+                                              for i, p in enumerate(trips(n2, ["in", "r2", "out"]))]
+    return build_model(name="diverge", source_format="test", source_files=["diverge"], links=links, movements=mv,
+                       plans=plans, signals=[], time=TimeGrid(0.0, step_s, steps), scoring=Scoring())
+
+
+def linear_chain():
+    # cap 1000 veh/s and storage 1000 >> N = 3: no min() binds; p_ff = 1 - exp(-1/5)
+    return chain_model(n_agents=3, steps=30, step_s=1.0, length=10.0, speed=2.0, cap=1000.0, storage=1000.0)
+
+
+def policy_for(pol):
+    return as_policy(pol) if isinstance(pol, OpenLoopTable) else pol
+
+
+def flat_grad(pol) -> torch.Tensor:
+    return torch.cat([(p.grad if p.grad is not None else torch.zeros_like(p)).flatten()
+                      for p in pol.parameters() if p.requires_grad])
+
+
+def cosine(a, b) -> float:
+    return float(a @ b / (a.norm() * b.norm()))
+
+
+# ----------------------------------------------------------------------------- oracle
+def test_exact_distribution_is_proper_and_conserves_population():
+    cm, eng, cmap = setup(diverge_model(cap=(1000.0, 0.3, 0.6, 1000.0)))
+    ex = exact_chain(cm, eng, OpenLoopTable(cmap, 0.4))
+    P = ex.probs.detach()
+    assert torch.allclose(P.sum(1), torch.ones(cm.H + 1, dtype=F64), atol=1e-12)
+    assert float(P.min()) >= -1e-15
+    assert torch.all(ex.states.sum(1) == 3) and torch.all(ex.states <= cm.K.to(F64))
+    assert torch.allclose(ex.mean.detach().sum(1), torch.full((cm.H + 1,), 3.0, dtype=F64), atol=1e-12)
+
+
+def test_exact_gradient_matches_finite_differences():
+    """The oracle's autograd gradient is the derivative of its own value (central
+    differences, h = 1e-5: truncation ~h^2 * f''' ~ 1e-10, rounding ~1e-16 / h)."""
+    cm, eng, cmap = setup(diverge_model(cap=(1000.0, 0.3, 0.6, 1000.0)))
+    pol = OpenLoopTable(cmap, 0.3)
+    ex = exact_chain(cm, eng, pol)
+    ex.value.backward()
+    g = flat_grad(pol)
+    params = [p for p in pol.parameters() if p.requires_grad]
+    fd, h = [], 1e-5
+    with torch.no_grad():
+        for p in params:
+            for i in range(p.numel()):
+                old = p.view(-1)[i].item()
+                p.view(-1)[i] = old + h
+                up = float(exact_chain(cm, eng, pol).value)
+                p.view(-1)[i] = old - h
+                dn = float(exact_chain(cm, eng, pol).value)
+                p.view(-1)[i] = old
+                fd.append((up - dn) / (2 * h))
+    fd = torch.tensor(fd, dtype=F64)
+    assert torch.allclose(g, fd, rtol=1e-5, atol=1e-9 * float(fd.abs().max())), (g, fd)
+
+
+# ----------------------------------------------------------------------------- linear
+@pytest.mark.parametrize("name", ["chain", "diverge", "signal"])
+def test_linear_rates_ep_means_equal_exact(name):
+    """No min() binds: E[x_{t+1}] is linear in E[x_t], so mean field is exact."""
+    if name == "chain":
+        model = linear_chain()
+    elif name == "diverge":
+        model = diverge_model()
+    else:  # green * cap far above the sending flow: the signal min() never binds
+        model = signal_model(n_a=2, n_b=1, steps=30, step_s=1.0, cap=1000.0)
+    cm, eng, cmap = setup(model)
+    pol = OpenLoopTable(cmap, 0.3)
+    ex = exact_chain(cm, eng, pol)
+    tr = forward_messages(eng, as_policy(pol))
+    gap = (tr.mean - ex.mean.detach()).abs().max().item()
+    print(f"\n{name}: linear max |EP - exact| mean = {gap:.2e}, values {tr.value:.10f} {ex.value.item():.10f}")
+    assert gap < 1e-4
+    assert abs(tr.value - ex.value.item()) <= 1e-4 * abs(ex.value.item())
+    # the EP expected flows are the exact expected events too
+    assert (tr.flows - ex.flows.detach()).abs().max().item() < 1e-4
+
+
+def test_beta_one_is_mean_field():
+    """betas = 1 reweights nothing: views = alpha, so EP = the mean-field pass."""
+    cm, eng, cmap = setup(diverge_model(cap=(1000.0, 0.3, 0.6, 1000.0)))
+    pol = TablePolicy(cmap)
+    mf = forward_messages(eng, pol)
+    ones = [[torch.ones_like(a) for a in al] for al in mf.alphas]
+    ep1 = forward_messages(eng, pol, betas=ones)
+    assert torch.allclose(mf.mean, ep1.mean, atol=1e-12, rtol=0)
+    assert abs(mf.value - ep1.value) <= 1e-12 * abs(mf.value)
+    for a, b in zip(mf.alphas, ep1.alphas):
+        for x, y in zip(a, b):
+            assert torch.allclose(x, y, atol=1e-12, rtol=0)
+    assert ep_value(eng, pol, betas=ones).item() == pytest.approx(mf.value, rel=1e-12)
+
+
+# ----------------------------------------------------------------------------- saturating
+SATURATION_BOUND = 0.1  # counts, for N = 3 (ep-notes: ~0.04 for a saturating birth-death chain)
+
+
+def _gap(model, dep_prob):
+    cm, eng, cmap = setup(model)
+    pol = OpenLoopTable(cmap, dep_prob)
+    ex = exact_chain(cm, eng, pol)
+    tr = forward_messages(eng, as_policy(pol))
+    return (tr.mean - ex.mean.detach()).abs().max().item(), tr.value, ex.value.item()
+
+
+@pytest.mark.parametrize("speed,cap,dep", [(5.0, 0.4, 0.1), (20.0, 0.5, 0.1), (20.0, 1.0, 0.3)])
+def test_sending_saturation_means_close_to_exact(speed, cap, dep):
+    """The links' sending min(k p_ff, cap) binds (p_ff = 0.63 / 0.98 / 0.98 with cap 0.4 /
+    0.5 / 1 veh per step), the departure demand stays below the receiving cap.  The
+    remaining gap is the mean-field error of the projected arrivals (measured 0.009,
+    0.012, 0.068); 0.1 of 3 individuals bounds it."""
+    model = chain_model(n_agents=3, steps=40, speed=speed, cap=cap, storage=1000.0)
+    gap, v_ep, v_ex = _gap(model, dep)
+    print(f"\nsending-saturated chain (speed {speed}, cap {cap}, dep {dep}): max |EP - exact| = {gap:.4f}; "
+          f"values EP {v_ep:.5f} exact {v_ex:.5f}")
+    assert gap < SATURATION_BOUND
+    assert abs(v_ep - v_ex) <= 0.05 * abs(v_ex)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "kernel.event_flows thins a sender by rho_j = E[min(1, R(Y)/D_j)] evaluated at the *expected* demand D_j and "
+    "applies it to every own count k (own_kernels: p_k = sigma(k) * scale / k); the projection of the exact dynamics "
+    "conditions the demand on the sender's own count, D_j - d_v + d_v(k). Measured max gap 0.11-0.43 (0.015-0.03 "
+    "with the conditioned acceptance). Remove this marker when the kernel conditions on the own count."))
+@pytest.mark.parametrize("speed,cap,dep", [(5.0, 0.4, 0.5), (1.0, 0.2, 0.3), (5.0, 1.0, 0.5)])
+def test_receiving_saturation_means_close_to_exact(speed, cap, dep):
+    """The departure demand dep * x_o exceeds the first link's receiving cap."""
+    model = chain_model(n_agents=3, steps=40, speed=speed, cap=cap, storage=1000.0)
+    gap, v_ep, v_ex = _gap(model, dep)
+    print(f"\nreceiving-saturated chain (speed {speed}, cap {cap}, dep {dep}): max |EP - exact| = {gap:.4f}")
+    assert gap < SATURATION_BOUND
+
+
+# ----------------------------------------------------------------------------- gradients
+GRAD_CASES = {
+    # sending-saturated chain, departure logits only
+    "chain": (lambda: chain_model(n_agents=3, steps=30, speed=5.0, cap=0.4, storage=1000.0), 0.1),
+    # route choice with both branches capacity-limited (r1 fast, 0.3 veh/s; r2 slow, 0.6 veh/s)
+    "diverge": (lambda: diverge_model(cap=(1000.0, 0.3, 0.6, 1000.0)), 0.2),
+    # a signal whose green * cap binds: green logits and departure logits
+    "signal": (lambda: signal_model(n_a=2, n_b=1, steps=30, step_s=2.0, cap=0.3), 0.2),
+}
+
+
+def _grads(model, dep, betas_ep: bool):
+    cm, eng, cmap = setup(model)
+    pol = OpenLoopTable(cmap, dep)
+    ex = exact_chain(cm, eng, pol)
+    ex.value.backward()
+    g_ex = flat_grad(pol).clone()
+    pol.zero_grad()
+    P = as_policy(pol)
+    betas = backward_messages(eng, P, forward_messages(eng, P)) if betas_ep else None
+    ep_value(eng, P, betas=betas).backward()
+    return g_ex, flat_grad(pol).clone()
+
+
+def _assert_same_direction(g_ex, g_ep, label):
+    cos = cosine(g_ex, g_ep)
+    big = g_ex.abs() > 0.05 * g_ex.abs().max()  # "not ~0": 5% of the largest component
+    agree = torch.sign(g_ex[big]) == torch.sign(g_ep[big])
+    print(f"\n{label}: cosine(EP, exact gradient) = {cos:.4f}, signs agree on {int(agree.sum())}/{int(big.sum())}")
+    assert cos > 0.9
+    assert bool(agree.all()), (g_ex, g_ep)
+
+
+@pytest.mark.parametrize("name", list(GRAD_CASES))
+@pytest.mark.parametrize("betas_ep", [False, True], ids=["meanfield", "ep"])
+def test_gradient_direction_matches_exact(name, betas_ep):
+    mk, dep = GRAD_CASES[name]
+    g_ex, g_ep = _grads(mk(), dep, betas_ep)
+    _assert_same_direction(g_ex, g_ep, name)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "receiving-limited diverge: with the unconditioned acceptance (see test_receiving_saturation_means_close_to_exact) "
+    "the EP route gradient has the wrong sign (exact -1.8e-3, EP +1.0e-3; conditioned acceptance: -1.76e-3)."))
+def test_route_gradient_sign_receiving_limited():
+    g_ex, g_ep = _grads(diverge_model(cap=(1000.0, 0.2, 0.4, 1000.0)), 0.2, False)
+    _assert_same_direction(g_ex, g_ep, "receiving-limited diverge")
+
+
+@pytest.mark.parametrize("kind", ["open", "table"])
+@pytest.mark.parametrize("betas_ep", [False, True], ids=["meanfield", "ep"])
+def test_ep_gradient_matches_finite_differences(kind, betas_ep):
+    """autograd of ep_value (checkpointed) = central differences of ep_value in float64.
+    h = 1e-6: truncation ~1e-12 relative, rounding ~1e-16 * |V| / h ~ 1e-11; the
+    tolerance 1e-3 relative (to the largest component) leaves room for a kink of min()."""
+    model = diverge_model(cap=(1000.0, 0.3, 0.6, 1000.0), steps=20)
+    cm, eng, cmap = setup(model)
+    pol = OpenLoopTable(cmap, 0.3) if kind == "open" else TablePolicy(cmap)
+    P = policy_for(pol)
+    betas = backward_messages(eng, P, forward_messages(eng, P)) if betas_ep else None
+    ep_value(eng, P, betas=betas, chunk=7).backward()  # chunk 7: several checkpoint segments
+    g = flat_grad(pol)
+    fd, h = [], 1e-6
+    with torch.no_grad():
+        for p in [p for p in pol.parameters() if p.requires_grad]:
+            for i in range(p.numel()):
+                old = p.view(-1)[i].item()
+                p.view(-1)[i] = old + h
+                up = float(ep_value(eng, P, betas=betas))
+                p.view(-1)[i] = old - h
+                dn = float(ep_value(eng, P, betas=betas))
+                p.view(-1)[i] = old
+                fd.append((up - dn) / (2 * h))
+    fd = torch.tensor(fd, dtype=F64)
+    err = float((g - fd).abs().max() / fd.abs().max())
+    print(f"\n{kind}/{'ep' if betas_ep else 'mf'}: max |autograd - FD| / max |FD| = {err:.2e}")
+    assert err < 1e-3
+
+
+# ----------------------------------------------------------------------------- marginals
+def congested_model():
+    # 24 agents released at once, 10 s steps, r1/r2 pass 2 / 1 veh per step and store
+    # 6 / 4 (K = 6 / 4): several events per step, supports truncated at K < N
+    links = [link("in", 100, 20, 10.0, storage=30), link("r1", 400, 10, 0.2, storage=6),
+             link("r2", 400, 10, 0.1, storage=4), link("out", 100, 20, 10.0, storage=30)]
+    mv = [RawMovement("in", "r1"), RawMovement("in", "r2"), RawMovement("r1", "out"), RawMovement("r2", "out")]
+    plans = trips(16, ["in", "r1", "out"]) + [RawPlan(f"u{i}", p.activities, p.legs)
+                                              for i, p in enumerate(trips(8, ["in", "r2", "out"]))]
+    return build_model(name="congested", source_format="test", source_files=["c"], links=links, movements=mv,
+                       plans=plans, signals=[], time=TimeGrid(0.0, 10.0, 30), scoring=Scoring())
+
+
+@pytest.mark.parametrize("betas_ep", [False, True], ids=["meanfield", "ep"])
+def test_marginals_stay_proper_distributions(betas_ep):
+    cm, eng, cmap = setup(congested_model(), dtype=torch.float32)
+    pol = TablePolicy(cmap)
+    tr = forward_messages(eng, pol)
+    betas = backward_messages(eng, pol, tr) if betas_ep else None
+    if betas is not None:
+        tr = forward_messages(eng, pol, betas=betas)
+    assert float(tr.flows.sum(1).max()) > 3.0  # several events per step
+    for t, al in enumerate(tr.alphas):
+        for b, a in zip(cm.buckets, al):
+            assert float(a.min()) >= 0.0
+            assert torch.allclose(a.sum(-1), torch.ones(a.shape[0]), atol=1e-5)
+            assert float(a[~b.valid].abs().sum()) == 0.0  # nothing above K_m
+    # the kernel is stochastic before the final renormalisation: check the raw step
+    for t in range(cm.H):
+        al = tr.alphas[t]
+        views = al if betas is None else [x * y / (x * y).sum(-1, keepdim=True) for x, y in zip(al, betas[t])]
+        ctrl = pol(t, tr.mean[t], tr.departed[t])
+        flows, es, sig = event_flows(cm, views, ctrl, eng.dep_of_loc, eng.sig_idx)
+        scale = (torch.zeros(cm.M).index_add(0, cm.src, flows) / es.clamp(min=1e-30)).clamp(max=1.0)
+        scale = torch.where(es > 0, scale, torch.zeros_like(scale))
+        inflow = torch.zeros(cm.M).index_add(0, cm.dst, flows)
+        for b, a, sg in zip(cm.buckets, al, sig):
+            sl = slice(b.start, b.stop)
+            B, A, surv = own_kernels(b, a, sg, scale[sl], inflow[sl])
+            raw = torch.bmm(surv[:, None, :], A)[:, 0, :]
+            assert torch.allclose(raw.sum(-1), torch.ones(raw.shape[0]), atol=1e-5)
+            assert float(raw.min()) >= 0.0 and float(raw[~b.valid].abs().sum()) == 0.0
+
+
+# ----------------------------------------------------------------------------- log-likelihood
+def test_transition_log_prob_normalises():
+    """exp(transition_log_prob) summed over every proposal from a state is 1."""
+    from dedp_sumo.simulate.exact import _Structure
+
+    cm, eng, cmap = setup(diverge_model(cap=(1000.0, 0.3, 0.6, 1000.0)))
+    ctrl = OpenLoopTable(cmap, 0.4)(0)
+    st = _Structure(cm, eng)
+    for x in [(1, 1, 0, 0, 1, 0), (0, 2, 0, 1, 0, 0), (0, 0, 1, 1, 0, 1)]:
+        props = [n for n, _, _, _ in st.transitions(x)]
+        X = torch.tensor([x] * len(props), dtype=F64)
+        lp = transition_log_prob(cm, eng.dep_of_loc, X, ctrl, torch.tensor(props, dtype=F64))
+        assert float(lp.exp().sum()) == pytest.approx(1.0, abs=1e-12)

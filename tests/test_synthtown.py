@@ -1,0 +1,126 @@
+"""SynthTown: bundled files import, the generator reproduces them, SUMO runs them;
+and the MATSim -> SUMO conversion of the equil scenario."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from dedp_sumo.errors import SimulationError
+from dedp_sumo.importers import safexml
+from dedp_sumo.importers.matsim import import_matsim
+
+REPO = Path(__file__).resolve().parents[1]
+ST = REPO / "networks" / "synthtown"
+EQUIL = REPO.parent / "shared" / "data" / "matsim" / "equil"
+GENERATED = ["network.xml", "plans.xml", "config.xml", "synthtown.net.xml", "synthtown.rou.xml", "synthtown.idmap.json", "synthtown.sumocfg"]
+
+
+def _have(binary: str) -> bool:
+    from dedp_sumo.importers.matsim_to_sumo import sumo_binary
+
+    try:
+        sumo_binary(binary)
+        return True
+    except SimulationError:
+        return False
+
+
+needs_sumo = pytest.mark.skipif(not (_have("sumo") and _have("netconvert")), reason="SUMO (sumo, netconvert) not installed")
+
+
+def run_sumo(cfg: Path, tmp_path: Path, *extra: str) -> dict[str, int]:
+    from dedp_sumo.importers.matsim_to_sumo import sumo_binary
+
+    ti = tmp_path / "tripinfo.xml"
+    res = subprocess.run([sumo_binary("sumo"), "-c", str(cfg), "--no-step-log", "--duration-log.statistics",
+                          "--tripinfo-output", str(ti), *extra], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    out = res.stdout + res.stderr
+    stats = {}
+    for key in ("Inserted", "Running", "Waiting"):
+        line = next(l for l in out.splitlines() if l.strip().startswith(key + ":"))
+        stats[key] = int(line.split(":")[1].split()[0])
+    stats["arrived"] = sum(1 for ev, el in safexml.iter_elements(ti) if ev == "end" and el.tag == "tripinfo")
+    stats["stops"] = sum(1 for ev, el in safexml.iter_elements(ti) if ev == "end" and el.tag == "tripinfo" and el.get("stopTime") not in (None, "0.00"))
+    return stats
+
+
+def test_bundled_synthtown_imports():
+    m = import_matsim(ST / "network.xml", ST / "plans.xml", sample_factor=0.2)
+    s = m.summary()
+    assert (s["road_links"], s["facilities"], s["agents"]) == (23, 2, 50)
+    assert {m.locations[f].id for f in m.facilities} == {"fac:h@1", "fac:w@20"}
+    assert (m.time.steps, m.time.step_s) == (1440, 60.0)
+    h, w = m.scoring.params("h"), m.scoring.params("w")
+    assert h.typical_duration_s == 16 * 3600 and w.typical_duration_s == 8 * 3600
+    assert (w.opening_s, w.latest_start_s, w.earliest_end_s, w.closing_s) == (7 * 3600, 8 * 3600, 16 * 3600, 18 * 3600)
+    l15 = m.locations[m.location_index()["link:15"]]
+    assert l15.flow_capacity_vps == pytest.approx(1000 / 3600 * 0.2)
+    deps = sorted(a.activities[0].end_s for a in m.agents)
+    assert 6 * 3600 <= deps[0] and deps[-1] <= 9 * 3600 and deps[-1] - deps[0] > 2 * 3600
+    routes = {tuple(m.locations[i].source_id for i in a.legs[0].route) for a in m.agents}
+    assert routes == {("6", "15", "20")}
+
+
+@pytest.mark.skipif(not (EQUIL / "network.xml").is_file(), reason=f"reference data not found at {EQUIL}")
+def test_synthtown_network_has_the_equil_facts():
+    def links(p):
+        return {el.get("id"): tuple(float(el.get(k)) for k in ("length", "capacity", "freespeed", "permlanes")) + (el.get("from"), el.get("to"))
+                for ev, el in safexml.iter_elements(p) if ev == "end" and el.tag == "link"}
+
+    def nodes(p):
+        return {el.get("id"): (float(el.get("x")), float(el.get("y"))) for ev, el in safexml.iter_elements(p) if ev == "end" and el.tag == "node"}
+
+    assert links(ST / "network.xml") == links(EQUIL / "network.xml")
+    assert nodes(ST / "network.xml") == nodes(EQUIL / "network.xml")
+
+
+@needs_sumo
+def test_generator_reproduces_bundled_files(tmp_path):
+    out = tmp_path / "synthtown"
+    res = subprocess.run([sys.executable, str(REPO / "tools" / "make_synthtown.py"), "--out", str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert sorted(p.name for p in out.iterdir()) == sorted(GENERATED)
+    for name in GENERATED:
+        assert (out / name).read_bytes() == (ST / name).read_bytes(), f"{name} differs: rerun tools/make_synthtown.py"
+
+
+@needs_sumo
+@pytest.mark.sumo
+def test_synthtown_runs_in_sumo(tmp_path):
+    s = run_sumo(ST / "synthtown.sumocfg", tmp_path)
+    assert s == {"Inserted": 50, "Running": 0, "Waiting": 0, "arrived": 50, "stops": 50}
+    scaled = run_sumo(ST / "synthtown.sumocfg", tmp_path, "--scale", "5")
+    assert (scaled["Inserted"], scaled["arrived"]) == (250, 250)
+
+
+@needs_sumo
+@pytest.mark.sumo
+@pytest.mark.skipif(not (EQUIL / "plans100.xml").is_file(), reason=f"reference data not found at {EQUIL}")
+def test_equil_to_sumo(tmp_path):
+    from dedp_sumo.importers.matsim_to_sumo import matsim_to_sumo
+
+    cfg = matsim_to_sumo(EQUIL / "network.xml", EQUIL / "plans100.xml", tmp_path, "equil")
+    assert cfg == tmp_path / "equil.sumocfg"
+    idmap = json.loads((tmp_path / "equil.idmap.json").read_text())
+    assert idmap == {str(i): str(i) for i in range(1, 24)}
+    edges = {el.get("id"): el for ev, el in safexml.iter_elements(tmp_path / "equil.net.xml")
+             if ev == "end" and el.tag == "edge" and el.get("function") != "internal"}
+    assert float(edges["1"].get("length")) == 10000.0  # --matsim.keep-length (else 4,995 m)
+    assert float(edges["22"].get("length")) == 35000.0
+    veh = [el for ev, el in safexml.iter_elements(tmp_path / "equil.rou.xml") if ev == "end" and el.tag == "vehicle"]
+    assert len(veh) == 100
+    departs = [float(v.get("depart")) for v in veh]
+    assert departs == sorted(departs)
+    v1 = next(v for v in veh if v.get("id") == "1")
+    assert v1.find("route").get("edges") == "1 6 15 20 21 22 23 1"
+    (stop,) = v1.findall("stop")
+    assert (stop.get("lane"), stop.get("actType"), stop.get("parking"), float(stop.get("duration"))) == ("20_0", "w", "true", 13200.0)
+    assert float(v1.get("depart")) == 6 * 3600
+    s = run_sumo(cfg, tmp_path)
+    assert (s["Inserted"], s["Running"], s["Waiting"], s["arrived"]) == (100, 0, 0, 100)
