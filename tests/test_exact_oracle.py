@@ -32,10 +32,19 @@ from models import chain_model, link, parallel_routes_model, signal_model, trips
 F64 = torch.float64
 
 
+@pytest.fixture(autouse=True, scope="module")
+def one_thread():
+    """Tiny tensors: intra-op threads only spin (5-15x slower on a loaded 2-core box)."""
+    n = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(n)
+
+
 def setup(model, dtype=F64, controls=("departures", "routes", "signals")):
     cm = compile_model(model, dtype=dtype)
     pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long)
-    eng = Engine(cm, pos)
+    eng = Engine(cm, pos, compile=False)  # eager: same maths, no compile time in tests
     # one route / signal parameter for the whole horizon, departures per 5 steps
     cmap = ControlMap(model, cm, controls, route_interval_s=1e9, signal_interval_s=1e9,
                       departure_interval_s=5 * model.time.step_s)
@@ -170,11 +179,6 @@ def test_sending_saturation_means_close_to_exact(speed, cap, dep):
     assert abs(v_ep - v_ex) <= 0.05 * abs(v_ex)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "kernel.event_flows thins a sender by rho_j = E[min(1, R(Y)/D_j)] evaluated at the *expected* demand D_j and "
-    "applies it to every own count k (own_kernels: p_k = sigma(k) * scale / k); the projection of the exact dynamics "
-    "conditions the demand on the sender's own count, D_j - d_v + d_v(k). Measured max gap 0.11-0.43 (0.015-0.03 "
-    "with the conditioned acceptance). Remove this marker when the kernel conditions on the own count."))
 @pytest.mark.parametrize("speed,cap,dep", [(5.0, 0.4, 0.5), (1.0, 0.2, 0.3), (5.0, 1.0, 0.5)])
 def test_receiving_saturation_means_close_to_exact(speed, cap, dep):
     """The departure demand dep * x_o exceeds the first link's receiving cap."""
@@ -225,9 +229,6 @@ def test_gradient_direction_matches_exact(name, betas_ep):
     _assert_same_direction(g_ex, g_ep, name)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "receiving-limited diverge: with the unconditioned acceptance (see test_receiving_saturation_means_close_to_exact) "
-    "the EP route gradient has the wrong sign (exact -1.8e-3, EP +1.0e-3; conditioned acceptance: -1.76e-3)."))
 def test_route_gradient_sign_receiving_limited():
     g_ex, g_ep = _grads(diverge_model(cap=(1000.0, 0.2, 0.4, 1000.0)), 0.2, False)
     _assert_same_direction(g_ex, g_ep, "receiving-limited diverge")
@@ -295,13 +296,11 @@ def test_marginals_stay_proper_distributions(betas_ep):
         al = tr.alphas[t]
         views = al if betas is None else [x * y / (x * y).sum(-1, keepdim=True) for x, y in zip(al, betas[t])]
         ctrl = pol(t, tr.mean[t], tr.departed[t])
-        flows, es, sig = event_flows(cm, views, ctrl, eng.dep_of_loc, eng.sig_idx)
-        scale = (torch.zeros(cm.M).index_add(0, cm.src, flows) / es.clamp(min=1e-30)).clamp(max=1.0)
-        scale = torch.where(es > 0, scale, torch.zeros_like(scale))
+        flows, leave = event_flows(cm, views, ctrl, eng.dep_of_loc, eng.index)
         inflow = torch.zeros(cm.M).index_add(0, cm.dst, flows)
-        for b, a, sg in zip(cm.buckets, al, sig):
+        for b, a, lv in zip(cm.buckets, al, leave):
             sl = slice(b.start, b.stop)
-            B, A, surv = own_kernels(b, a, sg, scale[sl], inflow[sl])
+            B, A, surv = own_kernels(b, a, lv, inflow[sl])
             raw = torch.bmm(surv[:, None, :], A)[:, 0, :]
             assert torch.allclose(raw.sum(-1), torch.ones(raw.shape[0]), atol=1e-5)
             assert float(raw.min()) >= 0.0 and float(raw[~b.valid].abs().sum()) == 0.0
@@ -319,4 +318,4 @@ def test_transition_log_prob_normalises():
         props = [n for n, _, _, _ in st.transitions(x)]
         X = torch.tensor([x] * len(props), dtype=F64)
         lp = transition_log_prob(cm, eng.dep_of_loc, X, ctrl, torch.tensor(props, dtype=F64))
-        assert float(lp.exp().sum()) == pytest.approx(1.0, abs=1e-12)
+        assert lp.exp().sum().item() == pytest.approx(1.0, abs=1e-12)

@@ -34,7 +34,7 @@ from dedp_sumo.inference.kernel import (
     means,
     propagate,
     propagate_transposed,
-    signal_event_index,
+    event_index,
 )
 
 log = logging.getLogger(__name__)
@@ -84,7 +84,7 @@ class Engine:
         dep_of_loc = torch.full((cm.M,), -1, dtype=torch.long, device=cm.device)
         dep_of_loc[dep_facility_positions] = torch.arange(len(dep_facility_positions), device=cm.device)
         self.dep_of_loc = torch.where(dep_of_loc < 0, torch.full_like(dep_of_loc, len(dep_facility_positions)), dep_of_loc)
-        self.sig_idx = signal_event_index(cm)
+        self.index = event_index(cm)
         self._core = self._core_eager
         if _want_compile(cm, compile):
             self._core = torch.compile(self._core_eager, dynamic=False)
@@ -98,8 +98,8 @@ class Engine:
         return z.index_add(0, self.dep_events_ctrl, flows[self.dep_events])
 
     def step(self, alphas, views, ctrl: StepControls):
-        flows, es, sig = event_flows(self.cm, views, ctrl, self.dep_of_loc, self.sig_idx)
-        return propagate(self.cm, alphas, flows, es, sig), flows
+        flows, leave = event_flows(self.cm, views, ctrl, self.dep_of_loc, self.index)
+        return propagate(self.cm, alphas, flows, leave), flows
 
     def _core_eager(self, alphas: tuple, betas: tuple | None, dep_prob, split, green, w):
         views = list(alphas) if betas is None else _reweighted(alphas, betas)
@@ -107,10 +107,14 @@ class Engine:
         m = means(self.cm, new)
         return tuple(new), flows, self.departed(flows), m, (w * m).sum()
 
-    def core(self, alphas, betas, ctrl: StepControls, w):
-        """One step: (new alphas, flows, departures, means, expected reward)."""
+    def core(self, alphas, betas, ctrl: StepControls, w, fused: bool = False):
+        """One step: (new alphas, flows, departures, means, expected reward).
+
+        ``fused`` selects the compiled variant; only the differentiable objective asks
+        for it, so one compiled graph serves a whole run (evaluation-only passes run
+        eagerly rather than paying for more compilations)."""
         args = (tuple(alphas), None if betas is None else tuple(betas), ctrl.dep_prob, ctrl.split, ctrl.green, w)
-        if self._compiled:
+        if fused and self._compiled:
             try:
                 return self._core(*args)
             except Exception as e:  # no C compiler / unsupported backend: same maths, eagerly
@@ -138,8 +142,10 @@ class Trajectory:
 def _reweighted(alphas, betas):
     out = []
     for a, b in zip(alphas, betas):
-        v = a * b
-        out.append(v / v.sum(-1, keepdim=True).clamp(min=1e-30))
+        # normalise beta per location first so alpha*beta cannot underflow
+        v = a * (b / b.amax(-1, keepdim=True).clamp(min=1e-30))
+        z = v.sum(-1, keepdim=True)
+        out.append(torch.where(z > 1e-12, v / z.clamp(min=1e-12), a))
     return out
 
 
@@ -187,8 +193,8 @@ def backward_messages(engine: Engine, policy: Policy, traj: Trajectory, objectiv
     for t in range(cm.H - 1, -1, -1):
         alphas = traj.alphas[t]
         ctrl = policy(t, traj.mean[t], traj.departed[t])
-        flows, es, sig = event_flows(cm, alphas, ctrl, engine.dep_of_loc, engine.sig_idx)
-        nxt = propagate_transposed(cm, alphas, flows, es, sig, betas[t + 1])
+        flows, leave = event_flows(cm, alphas, ctrl, engine.dep_of_loc, engine.index)
+        nxt = propagate_transposed(cm, alphas, flows, leave, betas[t + 1])
         betas[t] = [rtilde(t, b) + n for b, n in zip(cm.buckets, nxt)]
     # add the other components' (count-independent) share of the mixture
     out = []
@@ -204,7 +210,8 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
     cm = engine.cm
     wt = (objective or Objective()).weights(cm.H, cm.device, cm.dtype)
     begin_pass(policy)
-    alphas = initial_marginals(cm)
+    # leaves that require grad keep every chunk on the same compiled graph
+    alphas = [a.requires_grad_(torch.is_grad_enabled()) for a in initial_marginals(cm)]
     value = (cm.reward[:, 0] * means(cm, alphas)).sum() * wt[0]
 
     def run(t0: int, t1: int, departed, *flat):
@@ -213,7 +220,7 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
         v = torch.zeros((), dtype=cm.dtype, device=cm.device)
         for t in range(t0, t1):
             ctrl = policy(t, m, departed)
-            al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, cm.reward[:, t + 1])
+            al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, cm.reward[:, t + 1], fused=True)
             departed = departed + dep
             v = v + r * wt[t + 1]
         return (v, departed, *al)

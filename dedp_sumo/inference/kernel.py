@@ -10,10 +10,11 @@ location and stays a proper distribution by construction:
 * **event demand**: ``d_v = s_v E[sigma(X_src)]`` with the split ``s_v``; for a
   signalized movement ``E[min(s_v sigma(X_src), g_v Q dt)]`` with the green share ``g_v``;
 * **receiving (spillback)**: a link with ``y`` vehicles accepts at most
-  ``R(y) = min(Q dt, N - y)``; inflows are scaled by ``E[min(1, R(Y) / D)]`` with the
-  total demand ``D`` on it;
-* **own update**: departures given ``k`` are Binomial(k, delta(k)/k) with the sending
-  function scaled to the accepted flow; arrivals are Binomial(K - s, p_in) on the free
+  ``R(y) = min(Q dt, N - y)``; a movement's demand is scaled by
+  ``E[min(1, R(Y) / D)]`` with the total demand ``D`` on the link, conditioned on the
+  sender's own count;
+* **own update**: departures given ``k`` are Binomial(k, delta(k)/k) with delta(k)
+  the accepted flow given the own count; arrivals are Binomial(K - s, p_in) on the free
   slots left by the ``s`` survivors, with ``p_in`` matching the expected inflow.  Both
   factors are stochastic matrices, so no probability is ever clipped away and the
   count never exceeds its bound ``K``.
@@ -40,12 +41,6 @@ class StepControls:
     green: torch.Tensor  # [P] green share of the cycle per green phase
 
 
-@dataclass
-class StepStats:
-    flow: torch.Tensor  # [E] expected events in the step
-    mean: torch.Tensor  # [M] expected count before the step (forward marginal)
-
-
 def _sending(cm: CompiledModel, b, k: torch.Tensor, p_dep_flat: torch.Tensor) -> torch.Tensor:
     """sigma(k) for the bucket's locations: [n, S]."""
     sl = slice(b.start, b.stop)
@@ -61,45 +56,73 @@ def departure_probability(cm: CompiledModel, dep_prob: torch.Tensor, dep_of_loc:
     return p_full[dep_of_loc]  # dep_of_loc uses -1 for "none" -> the appended 0
 
 
-def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, dep_of_loc: torch.Tensor, sig_idx):
-    """Expected events per event in one step under neighbour view ``qs``.
+@dataclass
+class EventIndex:
+    """Per bucket, the events whose source lies in it (precomputed once per model)."""
 
-    Returns (flows[E], expected sending E[sigma][M], per-bucket sigma tables).
+    events: list[torch.Tensor]  # per bucket: event ids
+    local: list[torch.Tensor]  # per bucket: source row within the bucket
+    signal: list[torch.Tensor]  # per bucket: bool, signalised
+    to_link: list[torch.Tensor]  # per bucket: positions (within the bucket's events) whose target is a link
+    receive: torch.Tensor  # [M, S_link] receiving capacity R(y) of every location at count y
+    link_size: int
+
+
+def event_index(cm: CompiledModel) -> EventIndex:
+    evs, locs, sigs, tol = [], [], [], []
+    for b in cm.buckets:
+        ev = torch.nonzero((cm.src >= b.start) & (cm.src < b.stop)).flatten()
+        evs.append(ev)
+        locs.append(cm.src[ev] - b.start)
+        sigs.append(cm.signal_event[ev])
+        tol.append(torch.nonzero(cm.is_link[cm.dst[ev]]).flatten())
+    link_buckets = [b.size for b in cm.buckets if bool(cm.is_link[b.start:b.stop].any())]
+    S = max(link_buckets) if link_buckets else 1
+    y = torch.arange(S, device=cm.device, dtype=cm.dtype)
+    R = torch.minimum(cm.cap_step.clamp(max=1e12)[:, None], cm.storage.clamp(max=1e12)[:, None] - y[None, :]).clamp(min=0)
+    return EventIndex(evs, locs, sigs, tol, R, S)
+
+
+def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, dep_of_loc: torch.Tensor, ix: EventIndex):
+    """Expected events in one step under the neighbour view ``qs``.
+
+    The acceptance of a movement into link j is conditioned on the sender's own count
+    k: ``rho_v(k) = E_q[min(1, R_j(Y) / (D_j - d_v + d_v(k)))]``, so a lone sender
+    feels exactly the congestion it causes.  Returns (flows [E], and per bucket the
+    expected departures given the own count, [n, S]).
     """
     p_dep = departure_probability(cm, ctrl.dep_prob, dep_of_loc)
-    sig_tabs, es_parts = [], []
-    for b, q in zip(cm.buckets, qs):
-        k = torch.arange(b.size, device=q.device, dtype=q.dtype)
-        sig = _sending(cm, b, k, p_dep)
-        sig_tabs.append(sig)
-        es_parts.append((q * sig).sum(-1))
-    es = torch.cat(es_parts)
-    demand = ctrl.split * es[cm.src]
+    dev, dt = qs[0].device, qs[0].dtype
+    g = None
     if cm.ev_phase_e.numel():
-        g = torch.zeros(cm.E, dtype=es.dtype, device=es.device).index_add(0, cm.ev_phase_e, ctrl.green[cm.ev_phase_p]).clamp(max=1.0)
-        parts = []
-        for (ev_idx, local), sig, q in zip(sig_idx, sig_tabs, qs):
-            if ev_idx.numel() == 0:
-                continue
-            capv = (g[ev_idx] * cm.cap_step[cm.src[ev_idx]])[:, None]
-            sv = ctrl.split[ev_idx][:, None] * sig[local]
-            parts.append((ev_idx, (q[local] * torch.minimum(sv, capv)).sum(-1)))
-        if parts:
-            idx = torch.cat([p[0] for p in parts])
-            val = torch.cat([p[1] for p in parts])
-            demand = demand.index_put((idx,), val)
-    D = torch.zeros(cm.M, dtype=es.dtype, device=es.device).index_add(0, cm.dst, demand)
-    rho_parts = []
-    for b, q in zip(cm.buckets, qs):
-        sl = slice(b.start, b.stop)
-        k = torch.arange(b.size, device=q.device, dtype=q.dtype)
-        R = torch.minimum(cm.cap_step[sl][:, None].clamp(max=1e12), cm.storage[sl][:, None].clamp(max=1e12) - k[None, :]).clamp(min=0)
-        Dj = D[sl][:, None]
-        ratio = torch.where(Dj > 0, R / torch.maximum(Dj, R).clamp(min=1e-30), torch.ones_like(R))  # min(1, R/D), finite gradients
-        rho = (q * ratio).sum(-1)
-        rho_parts.append(torch.where(cm.is_link[sl], rho, torch.ones_like(rho)))
-    rho = torch.cat(rho_parts)
-    return demand * rho[cm.dst], es, sig_tabs
+        g = torch.zeros(cm.E, dtype=dt, device=dev).index_add(0, cm.ev_phase_e, ctrl.green[cm.ev_phase_p]).clamp(max=1.0)
+    dem = torch.zeros(cm.E, dtype=dt, device=dev)
+    tabs = []
+    for b, q, ev, loc, sg in zip(cm.buckets, qs, ix.events, ix.local, ix.signal):
+        k = torch.arange(b.size, device=dev, dtype=dt)
+        d = ctrl.split[ev][:, None] * _sending(cm, b, k, p_dep)[loc]  # [e, S] demand given own count
+        if g is not None:
+            capv = (g[ev] * cm.cap_step[cm.src[ev]].clamp(max=1e12))[:, None]
+            d = torch.where(sg[:, None], torch.minimum(d, capv), d)
+        tabs.append(d)
+        dem = dem.index_put((ev,), (q[loc] * d).sum(-1))
+    D = torch.zeros(cm.M, dtype=dt, device=dev).index_add(0, cm.dst, dem)
+    S = ix.link_size
+    Q = torch.cat([torch.nn.functional.pad(q, (0, S - b.size)) if b.size <= S else q[:, :S] for b, q in zip(cm.buckets, qs)])
+    flows = torch.zeros(cm.E, dtype=dt, device=dev)
+    leave = []
+    for b, q, ev, loc, tl, d in zip(cm.buckets, qs, ix.events, ix.local, ix.to_link, tabs):
+        acc = d
+        if tl.numel():
+            e, j = ev[tl], cm.dst[ev[tl]]
+            dv = (D[j] - dem[e])[:, None] + d[tl]  # [e', S]
+            R = ix.receive[j][:, None, :]
+            ratio = torch.where(dv[:, :, None] > 0, R / torch.maximum(dv[:, :, None], R).clamp(min=1e-30), torch.ones_like(R))
+            rho = (Q[j][:, None, :] * ratio).sum(-1)
+            acc = d.index_put((tl,), d[tl] * rho)
+        flows = flows.index_put((ev,), (q[loc] * acc).sum(-1))
+        leave.append(torch.zeros(b.stop - b.start, b.size, dtype=dt, device=dev).index_add(0, loc, acc))
+    return flows, leave
 
 
 def _log(x: torch.Tensor) -> torch.Tensor:
@@ -107,55 +130,49 @@ def _log(x: torch.Tensor) -> torch.Tensor:
     return torch.log(x.clamp(min=1e-30))
 
 
-def location_rates(cm: CompiledModel, flows: torch.Tensor, es: torch.Tensor):
-    """Per location: accepted share of the sending flow, and expected inflow."""
-    out_m = torch.zeros(cm.M, dtype=flows.dtype, device=flows.device).index_add(0, cm.src, flows)
-    in_m = torch.zeros(cm.M, dtype=flows.dtype, device=flows.device).index_add(0, cm.dst, flows)
-    scale = torch.where(es > 0, out_m / es.clamp(min=1e-30), torch.zeros_like(es)).clamp(max=1.0)
-    return scale, in_m
+def inflows(cm: CompiledModel, flows: torch.Tensor) -> torch.Tensor:
+    return torch.zeros(cm.M, dtype=flows.dtype, device=flows.device).index_add(0, cm.dst, flows)
 
 
-def own_kernels(b, a: torch.Tensor, sig: torch.Tensor, scale: torch.Tensor, inflow: torch.Tensor):
+def own_kernels(b, a: torch.Tensor, leave: torch.Tensor, inflow: torch.Tensor):
     """The two stochastic matrices of one bucket's step: thinning B and arrivals A.
 
-    ``B[k, s] = Binom(s; k, 1 - p_k)`` keeps ``s`` of ``k`` (``p_k`` = delta(k)/k);
-    ``A[s, k'] = Binom(k' - s; K - s, p_in)`` fills free slots.  Also returns the
-    survivors' distribution ``a B``.
+    ``B[k, s] = Binom(s; k, 1 - p_k)`` keeps ``s`` of ``k`` (``p_k`` = expected
+    departures given k, over k); ``A[s, k'] = Binom(k' - s; K - s, p_in)`` fills free
+    slots.  Also returns the survivors' distribution ``a B``.
     """
     S = b.size
     k = torch.arange(S, device=a.device, dtype=a.dtype)
-    p = (sig * scale[:, None] / k.clamp(min=1)[None, :]).clamp(0.0, 1.0)  # [n, S] leave prob given k
+    p = (leave / k.clamp(min=1)[None, :]).clamp(0.0, 1.0)  # [n, S] leave prob given k
     kk, ss = k[None, :, None], k[None, None, :]
     B = torch.exp(b.log_binom_thin[None] + ss * _log(1 - p)[:, :, None] + (kk - ss).clamp(min=0) * _log(p)[:, :, None])
     surv = torch.bmm(a[:, None, :], B)[:, 0, :]
     Kf = b.K.to(a.dtype)
     free_k = (Kf[:, None] - k[None, :]).clamp(min=0)
     free = (free_k * surv).sum(-1)
-    pin = (inflow / free.clamp(min=1e-30)).clamp(0.0, 1.0)
+    pin = inflow / torch.maximum(free, inflow).clamp(min=1e-30)  # min(1, inflow/free), finite gradients
     j = (k[None, None, :] - k[None, :, None]).clamp(min=0)  # k' - s
     A = torch.exp(b.log_binom_arrive + j * _log(pin)[:, None, None] + (free_k[:, :, None] - j).clamp(min=0) * _log(1 - pin)[:, None, None])
     return B, A, surv
 
 
-def propagate(cm: CompiledModel, alphas: list[torch.Tensor], flows: torch.Tensor, es: torch.Tensor, sig_tabs) -> list[torch.Tensor]:
+def propagate(cm: CompiledModel, alphas: list[torch.Tensor], flows: torch.Tensor, leave) -> list[torch.Tensor]:
     """Apply every location's projected kernel to its forward marginal."""
-    scale, in_m = location_rates(cm, flows, es)
+    in_m = inflows(cm, flows)
     new = []
-    for b, a, sig in zip(cm.buckets, alphas, sig_tabs):
-        sl = slice(b.start, b.stop)
-        _, A, surv = own_kernels(b, a, sig, scale[sl], in_m[sl])
+    for b, a, lv in zip(cm.buckets, alphas, leave):
+        _, A, surv = own_kernels(b, a, lv, in_m[b.start:b.stop])
         nxt = torch.bmm(surv[:, None, :], A)[:, 0, :]
         new.append(nxt / nxt.sum(-1, keepdim=True).clamp(min=1e-30))
     return new
 
 
-def propagate_transposed(cm: CompiledModel, alphas, flows, es, sig_tabs, beta_next):
+def propagate_transposed(cm: CompiledModel, alphas, flows, leave, beta_next):
     """Each location's projected kernel applied backwards: (B A) beta."""
-    scale, in_m = location_rates(cm, flows, es)
+    in_m = inflows(cm, flows)
     res = []
-    for b, a, sig, bn in zip(cm.buckets, alphas, sig_tabs, beta_next):
-        sl = slice(b.start, b.stop)
-        B, A, _ = own_kernels(b, a, sig, scale[sl], in_m[sl])
+    for b, a, lv, bn in zip(cm.buckets, alphas, leave, beta_next):
+        B, A, _ = own_kernels(b, a, lv, in_m[b.start:b.stop])
         res.append(torch.bmm(B, torch.bmm(A, bn[:, :, None]))[:, :, 0])
     return res
 
@@ -172,14 +189,3 @@ def initial_marginals(cm: CompiledModel) -> list[torch.Tensor]:
         a[torch.arange(len(x), device=cm.device), x] = 1.0
         out.append(a)
     return out
-
-
-def signal_event_index(cm: CompiledModel):
-    """Per bucket: (signalized event ids whose source lies in it, local source rows)."""
-    sig = torch.nonzero(cm.signal_event).flatten()
-    res = []
-    for b in cm.buckets:
-        s = cm.src[sig]
-        m = (s >= b.start) & (s < b.stop)
-        res.append((sig[m], s[m] - b.start))
-    return res

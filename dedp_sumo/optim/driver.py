@@ -44,6 +44,7 @@ class OptimizeConfig:
     em_relaxation: float = 2.0
     inference: str = "ep"  # "ep" (forward x backward reweighting) | "meanfield"
     ep_refresh: int = 10  # epochs between backward-message refreshes
+    ep_sweeps: int = 2  # forward-backward sweeps per refresh (Algorithm 1's inner loop)
     objective: str = "finite"
     gamma: float = 1.0
     route_interval_s: float = 900.0
@@ -90,6 +91,7 @@ class EPOptimizer:
         self.objective = Objective(config.objective, config.gamma)
         self.opt = torch.optim.Adam(self.params, lr=config.lr) if self.params else None
         self.betas = None
+        self.refresh_snapshot = None
         self.epoch_index = 0
         self.history: list[dict] = []
         self.population = max(1.0, float(self.cm.x0.sum()))
@@ -103,10 +105,18 @@ class EPOptimizer:
             return forward_messages(self.engine, self.policy, self.betas, self.objective)
 
     def refresh_messages(self) -> None:
+        """Algorithm 1's inner loop: forward and backward sweeps from mean field.
+
+        Starting each refresh from scratch makes the messages a function of the
+        current policy alone, so a resumed run recomputes them bit for bit."""
         if self.config.inference != "ep":
             return
-        traj = forward_messages(self.engine, self.policy, self.betas, self.objective)
-        self.betas = backward_messages(self.engine, self.policy, traj, self.objective)
+        betas = None
+        for _ in range(max(1, self.config.ep_sweeps)):
+            traj = forward_messages(self.engine, self.policy, betas, self.objective)
+            betas = backward_messages(self.engine, self.policy, traj, self.objective)
+        self.betas = betas
+        self.refresh_snapshot = {"epoch": self.epoch_index, "policy": {k: v.detach().clone() for k, v in self.policy.state_dict().items()}}
 
     # -- improvement -------------------------------------------------------------
     def epoch(self) -> float:
@@ -122,7 +132,7 @@ class EPOptimizer:
                 self.opt.step()
             else:
                 self._em_step(float(value))
-        v = float(value)
+        v = float(value.detach())
         self.history.append({"epoch": self.epoch_index, "value": v, "wall_s": time.perf_counter() - t0})
         self.epoch_index += 1
         return v
@@ -152,7 +162,7 @@ class EPOptimizer:
             "history": self.history,
             "policy": self.policy.state_dict(),
             "opt": self.opt.state_dict() if self.opt else None,
-            "betas": self.betas,
+            "refresh_snapshot": self.refresh_snapshot,
             "rng": {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "python": random.getstate()},
             "config": asdict(self.config),
         }
@@ -163,7 +173,13 @@ class EPOptimizer:
         self.policy.load_state_dict(state["policy"])
         if self.opt and state["opt"]:
             self.opt.load_state_dict(state["opt"])
-        self.betas = state["betas"]
+        self.refresh_snapshot = state.get("refresh_snapshot")
+        self.betas = None
+        if self.refresh_snapshot is not None and self.config.inference == "ep":
+            current = {k: v.clone() for k, v in self.policy.state_dict().items()}
+            self.policy.load_state_dict(self.refresh_snapshot["policy"])
+            self.refresh_messages()
+            self.policy.load_state_dict(current)
         torch.set_rng_state(state["rng"]["torch"])
         np.random.set_state(state["rng"]["numpy"])
         random.setstate(state["rng"]["python"])

@@ -30,7 +30,7 @@ CONTROLS = ("departures", "routes", "signals")
 MIN_SHARE = 0.02  # unused alternatives start slightly open so their gradient is alive
 #: share of a facility's departures spread evenly over the day in the initial curve,
 #: so that every interval's logit has a gradient
-CURVE_FLOOR = 1e-3
+CURVE_FLOOR = 1e-5
 
 
 def _segment_softmax(logits: torch.Tensor, seg: torch.Tensor, n: int) -> torch.Tensor:
@@ -61,6 +61,8 @@ class ControlMap(nn.Module):
         tg = model.time
         for c, spells in enumerate(planned_departures(model)):
             for _, dep in spells:
+                if dep >= tg.end_s:
+                    continue  # planned after the horizon: not part of this episode
                 step = int(np.clip((dep - tg.begin_s) // tg.step_s, 0, H - 1))
                 counts[c, step // self.dep_interval] += 1
         total = counts.sum(1)

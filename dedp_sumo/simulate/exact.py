@@ -94,6 +94,7 @@ class _Structure:
             (split0[v] > 0 or div[v] >= 0) and (is_link[self.src[v]] or dep_loc[self.src[v]] < engine.n_dep)
             for v in range(self.E)
         ]
+        self.possible = possible
         self.out_ev = [[v for v in range(self.E) if self.src[v] == m and possible[v]] for m in range(self.M)]
         self.in_ev = [[v for v in range(self.E) if self.dst[v] == m] for m in range(self.M)]
         self.dep_ctrl = cm.departure.tolist()  # event -> departure control or -1
@@ -233,6 +234,7 @@ def exact_chain(cm: CompiledModel, engine: Engine, policy, objective: Objective 
 
     wt = obj.weights(cm.H, dev, DT)
     reward = cm.reward.to(DT)
+    impossible = torch.as_tensor([not v for v in st.possible], device=dev)
     begin_pass(policy)
     p = torch.zeros(S, dtype=DT, device=dev)
     p[0] = 1.0
@@ -252,6 +254,9 @@ def exact_chain(cm: CompiledModel, engine: Engine, policy, objective: Objective 
             fill = StepControls(fill.dep_prob.detach(), fill.split.detach(), fill.green.detach())
             rows_ctrl = stack_controls([per.get(i, fill) for i in range(S)])
         r = event_rates(cm, engine.dep_of_loc, X, rows_ctrl)
+        if bool(impossible.any()) and float(r.q[:, impossible].abs().max()) > 0:
+            raise ValueError("exact_chain: the policy gives a positive rate to an event that the enumeration treats as "
+                             "impossible (split 0 and not a diverge, or a facility without departure control)")
         q_rows = r.q[fr]
         stay_rows = (1 - r.pi)[fr]
         pr = COEF * torch.pow(q_rows, N).prod(-1) * torch.pow(stay_rows, STAY).prod(-1)

@@ -17,7 +17,7 @@ log-likelihood of its ``proposed`` draws).  :func:`sample_trajectories` runs a p
 over the horizon: an open-loop policy (``t -> StepControls``) is called once per step,
 a closed-loop one per run with the run's own counts and cumulative departures (or once
 with the whole batch, ``batched_policy=True``, when it accepts ``[R, M]`` /
-``[R, n_dep]`` and returns batched controls).
+``[R, n_dep]`` and returns batched controls, e.g. :class:`BatchedTablePolicy`).
 """
 from __future__ import annotations
 
@@ -49,6 +49,7 @@ class SampleResult:
     runs: int
     counts: torch.Tensor | None = None  # [R, H+1, M] when kept
     events: torch.Tensor | None = None  # [H, E] mean realised events per step
+    resolved: int = 0  # run-steps in which arrivals were sent back (bound K)
 
     @property
     def se(self) -> torch.Tensor:
@@ -82,6 +83,8 @@ class Sampler:
                        for r in range(max(rank, default=-1) + 1)]
         self.in_ev = [[v for v in range(cm.E) if int(cm.dst[v]) == j] for j in range(cm.M)]
         self.src_l, self.dst_l, self.K_l = src, cm.dst.tolist(), cm.K.tolist()
+        #: run-steps that needed the bound-K resolution so far
+        self.resolved = 0
 
     def initial(self, runs: int):
         x = self.cm.x0.round().to(self.cm.dtype)[None, :].repeat(runs, 1)
@@ -115,6 +118,7 @@ class Sampler:
             n = n.clone()
             for i in torch.nonzero(over).flatten().tolist():
                 n[i] = self._resolve(x[i], n[i])
+                self.resolved += 1
             leave, arrive = move_counts(cm, n)
             new = x - leave + arrive
         dep = torch.zeros_like(departed).index_add(1, self.engine.dep_events_ctrl, n[:, self.engine.dep_events])
@@ -136,13 +140,37 @@ class Sampler:
             e = new[j] - self.K_l[j]
             evs = [v for v in self.in_ev[j] if nl[v] > 0]
             labels = [v for v in evs for _ in range(nl[v])]
-            pick = torch.randperm(len(labels), generator=self.gen)[:e].tolist()
+            pick = torch.randperm(len(labels), generator=self.gen, device=self.gen.device if self.gen is not None else "cpu")[:e].tolist()
             for k in pick:
                 v = labels[k]
                 nl[v] -= 1
                 new[j] -= 1
                 new[self.src_l[v]] += 1
         return torch.as_tensor(nl, dtype=n.dtype, device=n.device)
+
+
+class BatchedTablePolicy:
+    """A :class:`dedp_sumo.optim.policies.TablePolicy` evaluated for a whole batch of
+    runs in one call: its splits and green shares do not depend on the state, and its
+    departure probability is the backlog fraction ``min(1, (P(t+1) - departed) /
+    present)`` per run (the same formula as ``ControlMap.backlog_fraction``, vectorised;
+    ``tests/test_monte_carlo.py`` checks it against per-run calls)."""
+
+    batched = True
+
+    def __init__(self, policy):
+        self.policy = policy
+
+    def begin_pass(self) -> None:
+        begin_pass(self.policy)
+
+    def __call__(self, t: int, x: torch.Tensor, departed: torch.Tensor) -> StepControls:
+        c = self.policy.cmap
+        shared = self.policy(t, x[0], departed[0])
+        present = x[:, c.dep_pos]
+        due = c._curve[:, t][None, :] - departed
+        d = torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
+        return StepControls(dep_prob=d, split=shared.split, green=shared.green)
 
 
 def _controls_for(policy, ol, t, x, departed, batched: bool) -> StepControls:
@@ -161,7 +189,8 @@ def sample_trajectories(cm: CompiledModel, engine: Engine, policy, runs: int, se
 
     ``policy``: a policy ``(t, x_flat, departed) -> StepControls`` (closed loop, called
     per run with its own state, or once per step with the batch when
-    ``batched_policy``) or an open-loop callable ``t -> StepControls``.  ``device``
+    ``batched_policy`` or the policy has a true ``batched`` attribute, as
+    :class:`BatchedTablePolicy`) or an open-loop callable ``t -> StepControls``.  ``device``
     defaults to the compiled model's.  ``keep`` stores every run's counts
     ([runs, H+1, M]); otherwise only the mean and standard deviation are accumulated.
     The per-run reward is ``sum_t w_t sum_m reward[m, t] x_m,t`` with the objective's
@@ -176,6 +205,7 @@ def sample_trajectories(cm: CompiledModel, engine: Engine, policy, runs: int, se
     wt = obj.weights(cm.H, dev, torch.float64)
     reward_w = cm.reward.to(torch.float64)
     ol = open_loop_of(policy, open_loop)
+    batched_policy = batched_policy or bool(getattr(policy, "batched", False))
     begin_pass(policy)
     sampler = Sampler(cm, engine, gen)
     x, departed = sampler.initial(runs)
@@ -201,4 +231,4 @@ def sample_trajectories(cm: CompiledModel, engine: Engine, policy, runs: int, se
     var = ((S2 - runs * mean * mean) / max(runs - 1, 1)).clamp(min=0.0)
     return SampleResult(mean=mean, std=var.sqrt(), reward=total, departed=departed, runs=runs,
                         counts=torch.stack(kept, 1) if keep else None,
-                        events=torch.stack(ev_sum) / runs if ev_sum else None)
+                        events=torch.stack(ev_sum) / runs if ev_sum else None, resolved=sampler.resolved)

@@ -1,0 +1,221 @@
+"""``dedp-sumo optimize``: learn control rates with the EP optimizer.
+
+RUN_DIR receives the policy file, ``training.csv`` (epoch,value,wall_s),
+``prediction.csv`` (expected count per location and step under the final policy),
+``training.png`` and SUMO-native ``signals.add.xml`` / ``routes.rou.xml`` for the
+controls optimised.  A checkpoint is written atomically after every epoch; Ctrl-C
+or SIGTERM stops after writing the outputs of the last complete epoch, and
+``--resume`` continues from the checkpoint.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import signal
+import sys
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from dedp_sumo.atomic import atomic_write
+from dedp_sumo.errors import ConfigError, ModelFormatError
+from dedp_sumo.model.io import load_model
+from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
+from dedp_sumo.optim.export import policy_tables, save_policy
+from dedp_sumo.optim.policies import CONTROLS
+
+CHECKPOINT = "checkpoint.pt"
+
+
+@dataclass(frozen=True)
+class OptimizeResult:
+    run_dir: Path
+    epochs: int
+    value: float
+    interrupted: bool
+    outputs: tuple[str, ...]
+
+
+def _save_checkpoint(run_dir: Path, opt: EPOptimizer, model_file: str) -> None:
+    state = opt.state_dict()
+    state["model_file"] = model_file
+    with atomic_write(run_dir / CHECKPOINT, "wb") as fh:
+        torch.save(state, fh)
+
+
+def _load_checkpoint(run_dir: Path) -> dict:
+    p = run_dir / CHECKPOINT
+    if not p.is_file():
+        raise ConfigError(f"{p}: no checkpoint to resume; run without --resume first")
+    try:
+        return torch.load(p, map_location="cpu", weights_only=False)
+    except Exception as e:
+        raise ModelFormatError(f"{p}: damaged checkpoint ({type(e).__name__}); delete it and rerun without --resume") from None
+
+
+def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume: bool = False, progress: bool = True) -> OptimizeResult:
+    model = load_model(model_file)
+    run_dir = Path(run_dir)
+    if resume:
+        state = _load_checkpoint(run_dir)
+        saved = OptimizeConfig(**{k: tuple(v) if k == "controls" else v for k, v in state["config"].items()})
+        for k in ("controls", "policy", "method", "inference", "objective", "seed", "route_interval_s", "signal_interval_s"):
+            if getattr(saved, k) != getattr(config, k):
+                raise ConfigError(f"--resume: {k} was {getattr(saved, k)!r} in {run_dir / CHECKPOINT}, now {getattr(config, k)!r}; use the same options")
+        config = replace(saved, epochs=config.epochs, max_epochs=config.max_epochs, device=config.device)
+    elif (run_dir / CHECKPOINT).exists():
+        raise ConfigError(f"{run_dir}: holds a run already; pass --resume to continue it or choose another -o")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    opt = EPOptimizer(model, config)
+    if resume:
+        opt.load_state_dict(state)
+
+    interrupted = False
+    previous = signal.getsignal(signal.SIGTERM)
+
+    def on_term(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, on_term)
+    bar = None
+    try:
+        from tqdm.auto import tqdm
+
+        target = config.epochs if config.epochs is not None else config.max_epochs
+        bar = tqdm(total=target, initial=opt.epoch_index, desc="optimize", unit="epoch", disable=not progress, file=sys.stderr)
+
+        def on_epoch(o: EPOptimizer) -> None:
+            _save_checkpoint(run_dir, o, str(model_file))
+            bar.update(1)
+            bar.set_postfix(value=f"{o.history[-1]['value']:.2f}", per_agent=f"{o.history[-1]['value'] / o.population:.3f}")
+
+        opt.run(on_epoch)
+    except KeyboardInterrupt:
+        interrupted = True
+        # roll back to the last complete epoch so outputs match the checkpoint
+        if (run_dir / CHECKPOINT).exists():
+            st = _load_checkpoint(run_dir)
+            opt.load_state_dict(st)
+    finally:
+        if bar is not None:
+            bar.close()
+        signal.signal(signal.SIGTERM, previous)
+    outputs = write_outputs(opt, run_dir, str(model_file))
+    return OptimizeResult(run_dir, opt.epoch_index, opt.history[-1]["value"] if opt.history else float("nan"), interrupted, outputs)
+
+
+def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str) -> tuple[str, ...]:
+    model, cm = opt.model, opt.cm
+    traj = opt.evaluate()
+    tables = policy_tables(opt, traj)
+    written = []
+    save_policy(run_dir / "policy.pt", opt, tables, model_file)
+    written.append("policy.pt")
+    with atomic_write(run_dir / "training.csv") as fh:
+        w = csv.writer(fh)
+        w.writerow(["epoch", "value", "wall_s"])
+        for h in opt.history:
+            w.writerow([h["epoch"], repr(h["value"]), f"{h['wall_s']:.4f}"])
+    written.append("training.csv")
+    mean = cm.to_model_order(traj.mean.T).T.cpu().numpy()  # [H+1, M] model order
+    times = model.time.begin_s + model.time.step_s * np.arange(model.time.steps + 1)
+    with atomic_write(run_dir / "prediction.csv") as fh:
+        w = csv.writer(fh)
+        w.writerow(["time_s"] + [l.id for l in model.locations])
+        for t in range(mean.shape[0]):
+            w.writerow([f"{times[t]:g}"] + [f"{x:.6g}" for x in mean[t]])
+    written.append("prediction.csv")
+    _plot_training(opt, run_dir / "training.png")
+    written.append("training.png")
+    if "signals" in opt.config.controls and model.signals:
+        from dedp_sumo.replay.sumo_outputs import write_signal_programs
+
+        write_signal_programs(model, tables["green"], tables["signal_interval_s"], run_dir / "signals.add.xml")
+        written.append("signals.add.xml")
+    if ("departures" in opt.config.controls or "routes" in opt.config.controls) and model.agents:
+        from dedp_sumo.replay.sumo_outputs import assign_routes, departure_times, write_routes
+
+        curve = tables["planned_curve"] if "departures" in opt.config.controls and tables["planned_curve"] is not None else None
+        deps = departure_times(model, curve) if curve is not None else {}
+        split = tables["split"]
+        iv = tables["route_interval_s"]
+
+        def split_at(di: int, t: float) -> dict[int, float]:
+            k = int(np.clip((t - model.time.begin_s) // iv, 0, split.shape[1] - 1))
+            return {e: float(split[e, k]) for e in model.diverges[di].events}
+
+        routes = assign_routes(model, split_at, deps)
+        write_routes(model, deps, routes, run_dir / "routes.rou.xml", _id_map(model_file, model))
+        written.append("routes.rou.xml")
+    with atomic_write(run_dir / "run.json") as fh:
+        json.dump({"model_file": model_file, "epochs": opt.epoch_index, "value": opt.history[-1]["value"] if opt.history else None,
+                   "value_per_agent": (opt.history[-1]["value"] / opt.population) if opt.history else None,
+                   "config": asdict(opt.config), "outputs": written}, fh, indent=2)
+    return tuple(written)
+
+
+def _id_map(model_file: str, model) -> dict[str, str] | None:
+    if not model.sumo_config:
+        return None
+    base = Path(model_file).resolve().parent / model.sumo_config
+    cand = base.with_name(base.name.replace(".sumocfg", ".idmap.json"))
+    if cand.is_file():
+        return json.loads(cand.read_text())
+    return None
+
+
+def _plot_training(opt: EPOptimizer, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ep = [h["epoch"] for h in opt.history]
+    val = [h["value"] / opt.population for h in opt.history]
+    ax.plot(ep, val, marker="." if len(ep) < 50 else None)
+    ax.set_xlabel("epoch")
+    ax.set_ylabel("total reward per episode, per agent")
+    ax.set_title(f"EP optimizer: {opt.model.name}")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    with atomic_write(path, "wb") as fh:
+        fig.savefig(fh, format="png", dpi=100)
+    plt.close(fig)
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("model", type=Path, help="model file from import-network")
+    p.add_argument("--controls", default=",".join(CONTROLS), help="comma list of departures,routes,signals (default all)")
+    p.add_argument("--policy", choices=("table", "nn"), default="table", help="time-varying table or neural network mu(s_t)")
+    p.add_argument("--epochs", type=int, default=None, help="epochs to run (default: until converged, at most --max-epochs)")
+    p.add_argument("--max-epochs", type=int, default=200)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--device", default="cpu", help="cpu or cuda")
+    p.add_argument("--method", choices=("adam", "em"), default="adam", help="gradient ascent (adam) or over-relaxed EM step")
+    p.add_argument("--lr", type=float, default=0.1)
+    p.add_argument("--inference", choices=("ep", "meanfield"), default="ep")
+    p.add_argument("--objective", choices=("finite", "discounted"), default="finite")
+    p.add_argument("--gamma", type=float, default=1.0, help="discount factor for --objective discounted")
+    p.add_argument("--route-interval", type=float, default=900.0, help="seconds per route-split control interval")
+    p.add_argument("--signal-interval", type=float, default=900.0, help="seconds per signal control interval")
+    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("-o", "--output", type=Path, required=True, help="RUN_DIR")
+    p.add_argument("--resume", action="store_true", help="continue the run in RUN_DIR from its checkpoint")
+    p.set_defaults(run=_run)
+
+
+def _run(args) -> int:
+    cfg = OptimizeConfig(
+        controls=tuple(c.strip() for c in args.controls.split(",") if c.strip()), policy=args.policy, epochs=args.epochs,
+        max_epochs=args.max_epochs, seed=args.seed, device=args.device, method=args.method, lr=args.lr,
+        inference=args.inference, objective=args.objective, gamma=args.gamma, route_interval_s=args.route_interval,
+        signal_interval_s=args.signal_interval,
+    )
+    res = optimize(args.model, args.output, cfg, resume=args.resume, progress=not args.no_progress)
+    state = "interrupted; resume with --resume" if res.interrupted else "done"
+    print(f"{res.run_dir}: {res.epochs} epochs, value {res.value:.3f} ({state}); wrote {', '.join(res.outputs)}")
+    return 130 if res.interrupted else 0

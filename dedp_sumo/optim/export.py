@@ -1,0 +1,81 @@
+"""The learned policy as plain tables, and its versioned policy file.
+
+The policy file is self-describing: the configuration, the model it was learned on,
+the tables a replay needs (departure curves, splits, green shares per interval), and
+the torch state to rebuild an NN policy for closed-loop control.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from dedp_sumo.atomic import atomic_write
+from dedp_sumo.errors import ModelFormatError
+from dedp_sumo.inference.kernel import StepControls
+
+POLICY_FORMAT = "dedp-sumo-policy"
+POLICY_VERSION = 1
+
+
+@torch.no_grad()
+def policy_tables(opt, traj=None) -> dict:
+    """Departure curves [n_dep, H], splits [E, n_route_int], greens [P, n_sig_int].
+
+    Closed-loop quantities are read along the expected trajectory (``traj``)."""
+    cm, cmap, pol = opt.cm, opt.cmap, opt.policy
+    traj = traj or opt.evaluate()
+    pol.begin_pass()
+    n_r, n_s = cmap.n_intervals("routes"), cmap.n_intervals("signals")
+    split = np.zeros((cm.E, n_r))
+    green = np.zeros((len(cm.phase_signal), n_s))
+    for k in range(max(n_r, n_s)):
+        if k < n_r:
+            t = min(k * cmap.route_interval, cm.H - 1)
+            split[:, k] = pol(t, traj.mean[t], traj.departed[t]).split.cpu().numpy()
+        if k < n_s:
+            t = min(k * cmap.signal_interval, cm.H - 1)
+            green[:, k] = pol(t, traj.mean[t], traj.departed[t]).green.cpu().numpy()
+    return {
+        "departure_curve": traj.departed[1:].T.cpu().numpy() if traj.departed.numel() else np.zeros((0, cm.H)),
+        "planned_curve": cmap._curve.cpu().numpy() if cmap._curve is not None else None,
+        "split": split,
+        "green": green,
+        "route_interval_s": cmap.route_interval * cm.dt,
+        "signal_interval_s": cmap.signal_interval * cm.dt,
+    }
+
+
+def save_policy(path: Path, opt, tables: dict, model_file: str) -> None:
+    doc = {
+        "format": POLICY_FORMAT,
+        "version": POLICY_VERSION,
+        "config": asdict(opt.config),
+        "model_file": model_file,
+        "model_summary": opt.model.summary(),
+        "policy_kind": opt.config.policy,
+        "state_dict": {k: v.cpu() for k, v in opt.policy.state_dict().items()},
+        "tables": {k: (torch.as_tensor(v) if isinstance(v, np.ndarray) else v) for k, v in tables.items()},
+        "epochs": opt.epoch_index,
+        "value": opt.history[-1]["value"] if opt.history else None,
+    }
+    with atomic_write(path, "wb") as fh:
+        torch.save(doc, fh)
+
+
+def load_policy(path: str | os.PathLike) -> dict:
+    p = Path(path)
+    try:
+        doc = torch.load(p, map_location="cpu", weights_only=False)
+    except FileNotFoundError:
+        raise ModelFormatError(f"{p}: file not found; pass the policy.pt of an optimize run") from None
+    except Exception as e:  # torch raises many types for damaged files
+        raise ModelFormatError(f"{p}: not a readable policy file ({type(e).__name__}); rerun optimize") from None
+    if not isinstance(doc, dict) or doc.get("format") != POLICY_FORMAT:
+        raise ModelFormatError(f"{p}: not a dedp-sumo policy file; pass the policy.pt of an optimize run")
+    if doc.get("version") != POLICY_VERSION:
+        raise ModelFormatError(f"{p}: policy format version {doc.get('version')} is not supported (this dedp-sumo reads {POLICY_VERSION}); rerun optimize")
+    return doc

@@ -1,0 +1,108 @@
+"""Policy improvement: known optima, learning on SynthTown, and the optimize command."""
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from dedp_sumo.cli import main
+from dedp_sumo.model.io import save_model
+from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
+from models import parallel_routes_model, signal_model
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_two_parallel_routes_split_matches_analytic_optimum():
+    # Routes of equal length, capacities 0.2 and 0.1 veh/s, 60 vehicles released at
+    # once: total delay is minimal when both queues empty together, i.e. each route
+    # carries a share proportional to its capacity (2/3 on the faster one).
+    m = parallel_routes_model(n_agents=60, cap_fast=0.2, cap_slow=0.1)
+    opt = EPOptimizer(m, OptimizeConfig(controls=("routes",), route_interval_s=1e9, epochs=60, lr=0.1, inference="meanfield"))
+    before = opt.evaluate().value
+    opt.run()
+    tr = opt.evaluate()
+    ev = [i for i, e in enumerate(m.events) if e.diverge >= 0]
+    flows = tr.flows.sum(0)[ev]
+    share = float(flows[0] / flows.sum())
+    assert tr.value > before
+    assert abs(share - 2 / 3) <= 0.05 * (2 / 3), share
+
+
+def test_signal_green_split_matches_analytic_optimum():
+    # Two queues of 40 and 20 vehicles share one signal (equal saturation flow).  With
+    # constant green shares g and G-g the total delay is n_a^2/(2 g s) + n_b^2/(2 (G-g) s),
+    # minimal at g/G = n_a/(n_a+n_b) = 2/3.
+    m = signal_model(n_a=40, n_b=20)
+    opt = EPOptimizer(m, OptimizeConfig(controls=("signals",), signal_interval_s=1e9, epochs=60, lr=0.1, inference="meanfield"))
+    before = opt.evaluate().value
+    opt.run()
+    opt.policy.begin_pass()
+    g = opt.policy(0, opt.cm.x0, torch.zeros(len(m.departures))).green
+    share = float(g[0] / (g[0] + g[1]))
+    assert opt.evaluate().value > before
+    assert abs(share - 2 / 3) <= 0.05 * (2 / 3), share
+
+
+def test_optimize_cli_writes_sumo_native_outputs_and_resumes(tmp_path):
+    m = signal_model(n_a=30, n_b=10, steps=30)
+    model_file = tmp_path / "signal.json"
+    save_model(m, model_file)
+    run = tmp_path / "run"
+    assert main(["optimize", str(model_file), "--epochs", "3", "--no-progress", "-o", str(run)]) == 0
+    for f in ("policy.pt", "training.csv", "prediction.csv", "training.png", "signals.add.xml", "routes.rou.xml", "checkpoint.pt"):
+        assert (run / f).is_file(), f
+    rows = list(csv.DictReader(open(run / "training.csv")))
+    assert [r["epoch"] for r in rows] == ["0", "1", "2"]
+    pred = list(csv.reader(open(run / "prediction.csv")))
+    assert pred[0][0] == "time_s" and len(pred) == m.time.steps + 2
+    # a fresh run in the same folder is refused; --resume continues it
+    assert main(["optimize", str(model_file), "--epochs", "3", "--no-progress", "-o", str(run)]) == 2
+    assert main(["optimize", str(model_file), "--epochs", "5", "--no-progress", "-o", str(run), "--resume"]) == 0
+    rows2 = list(csv.DictReader(open(run / "training.csv")))
+    assert len(rows2) == 5 and rows2[:3] == rows
+    # uninterrupted reference: identical rows (bit-identical on the CPU)
+    ref = tmp_path / "ref"
+    assert main(["optimize", str(model_file), "--epochs", "5", "--no-progress", "-o", str(ref)]) == 0
+    rows_ref = list(csv.DictReader(open(ref / "training.csv")))
+    assert [r["value"] for r in rows_ref] == [r["value"] for r in rows2]
+
+
+def test_signal_programs_load_in_sumo(tmp_path):
+    """The learned tlLogic/WAUT file is valid SUMO input for the bundled grid."""
+    import subprocess
+
+    from conftest import sumo_binary
+
+    sumo = sumo_binary("sumo")
+    if sumo is None:
+        pytest.skip("sumo not installed")
+    from dataclasses import replace
+
+    from dedp_sumo.importers.sumo import import_sumo
+    from dedp_sumo.optim.export import policy_tables
+    from dedp_sumo.replay.sumo_outputs import write_signal_programs
+
+    model = import_sumo(REPO / "networks" / "grid" / "grid.sumocfg", [])
+    model = replace(model, time=replace(model.time, steps=10))
+    opt = EPOptimizer(model, OptimizeConfig(controls=("signals",), epochs=0))
+    tables = policy_tables(opt)
+    add = tmp_path / "signals.add.xml"
+    write_signal_programs(model, tables["green"], tables["signal_interval_s"], add)
+    r = subprocess.run([sumo, "-n", str(REPO / "networks/grid/grid.net.xml"), "-a", str(add), "--end", "1200", "--no-step-log"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+
+
+def test_bad_options_are_reported(tmp_path, capsys):
+    m = signal_model(steps=5)
+    f = tmp_path / "m.json"
+    save_model(m, f)
+    assert main(["optimize", str(f), "--controls", "lanes", "-o", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("ConfigError:")
+    assert main(["optimize", str(tmp_path / "missing.json"), "-o", str(tmp_path / "r")]) == 2
