@@ -21,8 +21,8 @@ def test_two_parallel_routes_split_matches_analytic_optimum():
     # Routes of equal length, capacities 0.2 and 0.1 veh/s, 60 vehicles released at
     # once: total delay is minimal when both queues empty together, i.e. each route
     # carries a share proportional to its capacity (2/3 on the faster one).
-    m = parallel_routes_model(n_agents=60, cap_fast=0.2, cap_slow=0.1)
-    opt = EPOptimizer(m, OptimizeConfig(controls=("routes",), route_interval_s=1e9, epochs=60, lr=0.1, inference="meanfield"))
+    m = parallel_routes_model(n_agents=60, cap_fast=0.2, cap_slow=0.1, steps=40, step_s=15.0)
+    opt = EPOptimizer(m, OptimizeConfig(controls=("routes",), route_interval_s=1e9, epochs=40, lr=0.3, inference="meanfield"))
     before = opt.evaluate().value
     opt.run()
     tr = opt.evaluate()
@@ -37,12 +37,12 @@ def test_signal_green_split_matches_analytic_optimum():
     # Two queues of 40 and 20 vehicles share one signal (equal saturation flow).  With
     # constant green shares g and G-g the total delay is n_a^2/(2 g s) + n_b^2/(2 (G-g) s),
     # minimal at g/G = n_a/(n_a+n_b) = 2/3.
-    m = signal_model(n_a=40, n_b=20)
-    opt = EPOptimizer(m, OptimizeConfig(controls=("signals",), signal_interval_s=1e9, epochs=60, lr=0.1, inference="meanfield"))
+    m = signal_model(n_a=40, n_b=20, steps=40, step_s=15.0)
+    opt = EPOptimizer(m, OptimizeConfig(controls=("signals",), signal_interval_s=1e9, epochs=40, lr=0.3, inference="meanfield"))
     before = opt.evaluate().value
     opt.run()
     opt.policy.begin_pass()
-    g = opt.policy(0, opt.cm.x0, torch.zeros(len(m.departures))).green
+    g = opt.policy(0, opt.cm.x0, torch.zeros(len(m.departures))).green.detach()
     share = float(g[0] / (g[0] + g[1]))
     assert opt.evaluate().value > before
     assert abs(share - 2 / 3) <= 0.05 * (2 / 3), share

@@ -85,6 +85,11 @@ class Engine:
         dep_of_loc[dep_facility_positions] = torch.arange(len(dep_facility_positions), device=cm.device)
         self.dep_of_loc = torch.where(dep_of_loc < 0, torch.full_like(dep_of_loc, len(dep_facility_positions)), dep_of_loc)
         self.index = event_index(cm)
+        per_step = sum((b.stop - b.start) * b.size * b.size for b in cm.buckets)
+        if cm.device.type == "cpu" and per_step < 2e6 and "OMP_NUM_THREADS" not in os.environ:
+            # small tensors: intra-op threads cost more in synchronisation than they
+            # gain, and oversubscribe a shared machine badly
+            torch.set_num_threads(1)
         self._core = self._core_eager
         if _want_compile(cm, compile):
             self._core = torch.compile(self._core_eager, dynamic=False)
@@ -226,9 +231,11 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
         return (v, departed, *al)
 
     departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)
+    # small problems keep the whole graph: recomputing costs more than the memory saved
+    keep = sum((b.stop - b.start) * b.size * b.size for b in cm.buckets) * cm.H < 2e7
     for t0 in range(0, cm.H, chunk):
         t1 = min(cm.H, t0 + chunk)
-        if torch.is_grad_enabled():
+        if torch.is_grad_enabled() and not keep:
             res = checkpoint(run, t0, t1, departed, *alphas, use_reentrant=False)
         else:
             res = run(t0, t1, departed, *alphas)

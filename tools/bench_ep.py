@@ -1,0 +1,425 @@
+#!/usr/bin/env python3
+"""Time one EP optimizer epoch over a size sweep ending at the Berlin-size scenario.
+
+    python tools/bench_ep.py --out benchmarks/ep.json [--threads 1] [--quick]
+
+Size points (each in a fresh subprocess, so ``ru_maxrss`` is that point's own peak
+and torch.compile starts cold from an empty inductor cache):
+
+* locations: ``tools/make_berlin_size.py --fraction f`` for ``--fractions``
+  (default 1/8, 1/4, 1/2, 1) at 1,440 steps (the full one imports
+  ``networks/berlin_size/``);
+* steps: the full scenario with its day cut into ``--steps`` steps (default 180,
+  360, 720; 1,440 is the full point), i.e. ``TimeGrid(begin, horizon / H, H)``.
+
+Per point: ``EPOptimizer(model, OptimizeConfig())``; the **warm-up** epoch
+(``opt.epoch()`` number 0: torch.compile of the step core, the message refresh of
+``ep_sweeps`` forward-backward sweeps, the differentiable objective and its
+backward); then ``--epochs`` **timed** epochs (numbers 1.., which do not refresh the
+messages).  Before every timed epoch the policy and Adam state are restored to their
+values before the warm-up, so each timed epoch computes on the scenario's own
+(finite) controls even if an update went wrong (``grad_finite`` records whether the
+warm-up gradient was finite).  ``refresh_s`` is the message refresh measured inside
+the warm-up epoch, ``compile_s`` = warm-up - refresh - epoch (an estimate), and
+``amortized_epoch_s`` = epoch + refresh / ep_refresh (one refresh every
+``ep_refresh`` epochs).
+
+``flops_per_epoch`` estimates the kernel arithmetic of one timed epoch: per step
+and bucket of ``n`` locations with ``S`` states there are two ``[n, S, S]`` matrices
+(thinning B, arrivals A), each built elementwise (log-binomial + two products of
+count and log-probability + their sum + exp: ~6 flops per entry, exp counted as one)
+and applied as a batched mat-vec (2 flops per entry): 8 flops per entry and matrix;
+times 3 for the forward pass, its checkpoint recompute and the backward pass::
+
+    flops_per_epoch = 3 * H * sum_b (n_b * S_b**2) * 2 * 8
+
+The event-flow tables (``[events, S]`` and the acceptance tables against the link
+supports), the policy and the optimizer step are left out, so this is a lower bound
+of the work, good for comparing with the machine's ``torch.matmul`` rate.
+
+SynthTown (``networks/synthtown`` imported with ``--sample-factor 0.2``) is run to
+convergence with ``EPOptimizer(model, OptimizeConfig()).run()`` (stopped after
+``--synthtown-max-s`` seconds if it has not converged by then).
+
+Results go to ``--out`` atomically after every point, so an interrupted run keeps
+what it measured.  The machine is shared with other processes; ``loadavg`` is
+recorded before and after every point.
+"""
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import math
+import os
+import platform
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+TARGETS = {"berlin_epoch_s": 2.0, "peak_rss_gb": 4.0, "exponent": 1.15}
+FLOPS_PER_ENTRY = 8  # per matrix entry: ~6 elementwise (incl. exp) + 2 for the mat-vec
+PASSES = 3  # forward + checkpoint recompute + backward
+
+
+# --------------------------------------------------------------------------- child
+
+
+def _loadavg() -> list[float]:
+    try:
+        return [round(x, 2) for x in os.getloadavg()]
+    except OSError:
+        return []
+
+
+def _with_steps(model, steps: int | None):
+    import dataclasses
+
+    from dedp_sumo.model.core import TimeGrid
+
+    if not steps or steps == model.time.steps:
+        return model
+    horizon = model.time.end_s - model.time.begin_s
+    return dataclasses.replace(model, time=TimeGrid(model.time.begin_s, horizon / steps, steps))
+
+
+def child(model_path: str, steps: int | None, epochs: int, threads: int, profile: str | None) -> dict:
+    import torch
+
+    torch.set_num_threads(threads)
+    from dedp_sumo.model.io import load_model
+    from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
+
+    load0 = _loadavg()
+    t = time.perf_counter()
+    model = _with_steps(load_model(model_path), steps)
+    load_s = time.perf_counter() - t
+    rss_loaded = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    cfg = OptimizeConfig()
+    t = time.perf_counter()
+    opt = EPOptimizer(model, cfg)
+    init_s = time.perf_counter() - t
+    cm = opt.cm
+    refresh = {"s": 0.0, "n": 0}
+    orig_refresh = opt.refresh_messages
+
+    def timed_refresh():
+        t0 = time.perf_counter()
+        orig_refresh()
+        refresh["s"] += time.perf_counter() - t0
+        refresh["n"] += 1
+
+    opt.refresh_messages = timed_refresh  # epoch() calls self.refresh_messages()
+    policy0 = copy.deepcopy(opt.policy.state_dict())
+    adam0 = copy.deepcopy(opt.opt.state_dict()) if opt.opt else None
+
+    t = time.perf_counter()
+    v0 = opt.epoch()
+    warmup_s = time.perf_counter() - t
+    grad_finite = all(bool(torch.isfinite(p.grad).all()) for p in opt.params if p.grad is not None)
+    refresh_s = refresh["s"]
+    times, values = [], []
+    prof_table = None
+    for i in range(epochs):
+        opt.policy.load_state_dict(policy0)
+        if adam0 is not None:
+            opt.opt.load_state_dict(copy.deepcopy(adam0))
+        assert opt.epoch_index % max(1, cfg.ep_refresh) != 0, "a timed epoch would refresh the messages"
+        if profile and i == epochs - 1:
+            from torch.profiler import ProfilerActivity, profile as tprofile
+
+            with tprofile(activities=[ProfilerActivity.CPU]) as prof:
+                t = time.perf_counter()
+                values.append(opt.epoch())
+                times.append(time.perf_counter() - t)
+            prof_table = prof.key_averages().table(sort_by="self_cpu_time_total", row_limit=30)
+        else:
+            t = time.perf_counter()
+            values.append(opt.epoch())
+            times.append(time.perf_counter() - t)
+    refresh_table = None
+    if profile:
+        from torch.profiler import ProfilerActivity, profile as tprofile
+
+        with tprofile(activities=[ProfilerActivity.CPU]) as prof:
+            t = time.perf_counter()
+            orig_refresh()
+            refresh_prof_s = time.perf_counter() - t
+        refresh_table = prof.key_averages().table(sort_by="self_cpu_time_total", row_limit=20)
+        Path(profile).write_text(
+            f"# one timed epoch ({times[-1]:.2f} s, under the profiler)\n{prof_table}\n\n"
+            f"# one message refresh ({refresh_prof_s:.2f} s, under the profiler)\n{refresh_table}\n"
+        )
+    epoch_s = min(times) if times else float("nan")
+    nS2 = sum((b.stop - b.start) * b.size ** 2 for b in cm.buckets)
+    flops = PASSES * cm.H * nS2 * 2 * FLOPS_PER_ENTRY
+    s = model.summary()
+    return {
+        "locations": s["locations"], "road_links": s["road_links"], "facilities": s["facilities"], "agents": s["agents"],
+        "events": s["events"], "diverges": s["diverges"], "steps": cm.H, "time_points": cm.H + 1, "step_s": cm.dt,
+        "buckets": [[b.size, b.stop - b.start] for b in cm.buckets], "sum_n_S2": nS2,
+        "epoch_s": round(epoch_s, 3), "epoch_s_all": [round(x, 3) for x in times],
+        "warmup_s": round(warmup_s, 3), "refresh_s": round(refresh_s, 3),
+        "compile_s_est": round(max(0.0, warmup_s - refresh_s - epoch_s), 3),
+        "amortized_epoch_s": round(epoch_s + refresh_s / max(1, cfg.ep_refresh), 3),
+        "init_s": round(init_s, 3), "load_s": round(load_s, 3), "compiled": bool(opt.engine._compiled),
+        "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1),
+        "rss_after_load_mb": round(rss_loaded, 1),
+        "flops_per_epoch": float(flops), "achieved_gflops": round(flops / epoch_s / 1e9, 3) if times else None,
+        "warmup_value": v0, "timed_values": values, "grad_finite": grad_finite,
+        "value_finite": all(math.isfinite(v) for v in [v0, *values]),
+        "threads": torch.get_num_threads(), "loadavg_before": load0, "loadavg_after": _loadavg(),
+    }
+
+
+def child_synthtown(max_s: float, threads: int) -> dict:
+    import torch
+
+    torch.set_num_threads(threads)
+    from dedp_sumo.commands.import_network import import_network
+    from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
+
+    load0 = _loadavg()
+    st = ROOT / "networks" / "synthtown"
+    with tempfile.TemporaryDirectory() as tmp:
+        model = import_network(st / "network.xml", Path(tmp) / "st.json", plans=st / "plans.xml", sample_factor=0.2)
+    cfg = OptimizeConfig()
+    opt = EPOptimizer(model, cfg)
+
+    class _Stop(Exception):
+        pass
+
+    t0 = time.perf_counter()
+
+    def on_epoch(o):
+        if time.perf_counter() - t0 > max_s:
+            raise _Stop
+
+    stopped = False
+    try:
+        opt.run(on_epoch=on_epoch)
+    except _Stop:
+        stopped = True
+    wall = time.perf_counter() - t0
+    h = opt.history
+    return {
+        "scenario": "synthtown", "sample_factor": 0.2, "locations": len(model.locations), "agents": len(model.agents),
+        "steps": model.time.steps, "epochs": len(h), "wall_s": round(wall, 2), "converged": opt.converged(),
+        "stopped_at_wall_limit": stopped, "max_epochs": cfg.max_epochs,
+        "first_epoch_s": round(h[0]["wall_s"], 3) if h else None,
+        "median_epoch_s": round(sorted(x["wall_s"] for x in h[1:])[len(h[1:]) // 2], 3) if len(h) > 1 else None,
+        "value_first": h[0]["value"] if h else None, "value_last": h[-1]["value"] if h else None,
+        "value_best": max(x["value"] for x in h) if h else None,
+        "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1),
+        "threads": torch.get_num_threads(), "loadavg_before": load0, "loadavg_after": _loadavg(),
+    }
+
+
+# --------------------------------------------------------------------------- parent
+
+
+def _commit() -> str:
+    try:
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT, capture_output=True,
+                               text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return head + ("-dirty" if dirty else "")
+
+
+def _machine(threads: int) -> dict:
+    import torch
+
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = None
+    try:
+        mem = round(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30, 1)
+    except (ValueError, OSError):
+        pass
+    return {
+        "platform": platform.platform(), "cpu": cpu, "cpu_count": os.cpu_count(), "memory_gb": mem,
+        "python": platform.python_version(), "torch": torch.__version__,
+        "cpu_capability": torch.backends.cpu.get_cpu_capability(), "threads": threads,
+        "shared": "other processes share this machine; see loadavg per record",
+    }
+
+
+def matmul_gflops(threads: int, n: int = 2048, repeats: int = 5) -> float:
+    import torch
+
+    old = torch.get_num_threads()
+    torch.set_num_threads(threads)
+    try:
+        a, b = torch.randn(n, n), torch.randn(n, n)
+        a @ b
+        best = math.inf
+        for _ in range(repeats):
+            t = time.perf_counter()
+            a @ b
+            best = min(best, time.perf_counter() - t)
+        return round(2 * n ** 3 / best / 1e9, 1)
+    finally:
+        torch.set_num_threads(old)
+
+
+def _fit(xs, ys) -> float | None:
+    pts = [(math.log(x), math.log(y)) for x, y in zip(xs, ys) if x > 0 and y and y > 0 and math.isfinite(y)]
+    if len(pts) < 2:
+        return None
+    mx = sum(p[0] for p in pts) / len(pts)
+    my = sum(p[1] for p in pts) / len(pts)
+    sxx = sum((p[0] - mx) ** 2 for p in pts)
+    return round(sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx, 3) if sxx > 0 else None
+
+
+def _run_child(args: list[str], threads: int, timeout: float) -> dict:
+    with tempfile.TemporaryDirectory(prefix="inductor-") as cache:
+        env = dict(os.environ, TORCHINDUCTOR_CACHE_DIR=cache, OMP_NUM_THREADS=str(threads), MKL_NUM_THREADS=str(threads))
+        try:
+            res = subprocess.run([sys.executable, str(Path(__file__).resolve()), *args], capture_output=True, text=True,
+                                 env=env, timeout=timeout)
+        except subprocess.TimeoutExpired:
+            return {"error": f"timed out after {timeout:.0f} s"}
+    lines = [l for l in res.stdout.strip().splitlines() if l.startswith("{")]
+    if res.returncode != 0 or not lines:
+        return {"error": f"exit {res.returncode}: {res.stderr.strip().splitlines()[-1:] if res.stderr.strip() else ''}"}
+    return json.loads(lines[-1])
+
+
+def _make_models(tmp: Path, fractions: list[float]) -> dict[float, Path]:
+    gen = ROOT / "tools" / "make_berlin_size.py"
+    out = {}
+    for f in fractions:
+        d = ROOT / "networks" / "berlin_size"
+        if f == 1.0 and (d / "network.xml.gz").is_file() and (d / "plans.xml.gz").is_file():
+            from dedp_sumo.commands.import_network import import_network
+
+            import_network(d / "network.xml.gz", tmp / "berlin_1.json.gz", plans=d / "plans.xml.gz")
+            out[f] = tmp / "berlin_1.json.gz"
+            continue
+        sub = tmp / f"berlin_{f:g}"
+        subprocess.run([sys.executable, str(gen), "--out", str(sub), "--fraction", repr(f), "--import"], check=True,
+                       capture_output=True)
+        out[f] = sub / "berlin_size.json.gz"
+    return out
+
+
+def _write(path: Path, doc: dict) -> None:
+    from dedp_sumo.atomic import atomic_write
+
+    with atomic_write(path) as fh:
+        fh.write(json.dumps(doc, indent=1) + "\n")
+
+
+def _summarise(doc: dict) -> None:
+    recs = [r for r in doc["records"] if "epoch_s" in r]
+    full_steps = max((r["steps"] for r in recs), default=0)
+    loc = sorted((r for r in recs if r.get("sweep") in ("locations", "both")), key=lambda r: r["locations"])
+    stp = sorted((r for r in recs if r.get("sweep") in ("steps", "both")), key=lambda r: r["steps"])
+    doc["fitted_exponent"] = {
+        "locations": _fit([r["locations"] for r in loc], [r["epoch_s"] for r in loc]),
+        "steps": _fit([r["steps"] for r in stp], [r["epoch_s"] for r in stp]),
+        "locations_amortized": _fit([r["locations"] for r in loc], [r["amortized_epoch_s"] for r in loc]),
+        "steps_amortized": _fit([r["steps"] for r in stp], [r["amortized_epoch_s"] for r in stp]),
+    }
+    berlin = [r for r in recs if r.get("sweep") == "both"]
+    b = berlin[0] if berlin else None
+    peak = max((r["peak_rss_mb"] for r in recs), default=None)
+    ex = doc["fitted_exponent"]
+    doc["met"] = {
+        "berlin_epoch_s": (b["epoch_s"] <= TARGETS["berlin_epoch_s"]) if b else None,
+        "berlin_amortized_epoch_s": (b["amortized_epoch_s"] <= TARGETS["berlin_epoch_s"]) if b else None,
+        "peak_rss_gb": (peak / 1024 <= TARGETS["peak_rss_gb"]) if peak else None,
+        "exponent_locations": (ex["locations"] <= TARGETS["exponent"]) if ex["locations"] is not None else None,
+        "exponent_steps": (ex["steps"] <= TARGETS["exponent"]) if ex["steps"] is not None else None,
+    }
+    if b:
+        doc["berlin"] = {k: b[k] for k in ("locations", "agents", "steps", "epoch_s", "amortized_epoch_s", "warmup_s",
+                                           "refresh_s", "peak_rss_mb", "grad_finite")}
+    doc["full_steps"] = full_steps
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "ep.json")
+    ap.add_argument("--threads", type=int, default=1, help="torch intra-op threads in every point (default 1)")
+    ap.add_argument("--fractions", default="0.125,0.25,0.5,1")
+    ap.add_argument("--steps", default="180,360,720", help="step counts for the full scenario besides its own 1,440")
+    ap.add_argument("--epochs", type=int, default=1, help="timed epochs per point (the minimum is reported)")
+    ap.add_argument("--child-timeout", type=float, default=1200.0)
+    ap.add_argument("--synthtown-max-s", type=float, default=300.0)
+    ap.add_argument("--no-synthtown", action="store_true")
+    ap.add_argument("--quick", action="store_true", help="smoke test: 1/8 network, 60 and 120 steps, no SynthTown")
+    ap.add_argument("--child", help=argparse.SUPPRESS)
+    ap.add_argument("--child-steps", type=int, help=argparse.SUPPRESS)
+    ap.add_argument("--child-synthtown", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--profile", help="with --child: write torch.profiler tables of one timed epoch and one refresh here")
+    a = ap.parse_args(argv)
+    if a.child_synthtown:
+        print(json.dumps(child_synthtown(a.synthtown_max_s, a.threads)))
+        return 0
+    if a.child:
+        print(json.dumps(child(a.child, a.child_steps, a.epochs, a.threads, a.profile)))
+        return 0
+
+    fractions = [float(x) for x in a.fractions.split(",")]
+    steps = [int(x) for x in a.steps.split(",") if x]
+    full_H = 1440
+    if a.quick:
+        fractions, steps, full_H = [0.125], [60], 120
+        a.no_synthtown = True
+    t_start = time.perf_counter()
+    doc = {
+        "figure": "ep_epoch", "machine": _machine(a.threads), "commit": _commit(),
+        "config": "OptimizeConfig() defaults: table policy, adam, EP with ep_refresh=10, ep_sweeps=2, float32, cpu",
+        "flops_formula": f"{PASSES} * H * sum_b(n_b * S_b^2) * 2 matrices * {FLOPS_PER_ENTRY} flops/entry",
+        "matmul_gflops": matmul_gflops(a.threads),
+        "matmul_gflops_by_threads": {str(t): matmul_gflops(t) for t in sorted({1, os.cpu_count() or 1})},
+        "targets": TARGETS, "records": [], "synthtown": None,
+    }
+    with tempfile.TemporaryDirectory(prefix="bench-ep-") as tmp:
+        models = _make_models(Path(tmp), sorted(set(fractions) | {max(fractions)}))
+        top = max(fractions)
+        # the full point first, so that it is measured even if the run is cut short
+        points = [(top, full_H, "both")] + [(f, full_H, "locations") for f in sorted(fractions) if f != top]
+        points += [(top, h, "steps") for h in sorted(steps) if h != full_H]
+        for f, h, sweep in points:
+            t = time.perf_counter()
+            r = _run_child(["--child", str(models[f]), "--child-steps", str(h), "--epochs", str(a.epochs),
+                            "--threads", str(a.threads)], a.threads, a.child_timeout)
+            r.update({"fraction": f, "sweep": sweep, "point_wall_s": round(time.perf_counter() - t, 1)})
+            doc["records"].append(r)
+            _summarise(doc)
+            _write(a.out, doc)
+            print(json.dumps({k: r.get(k) for k in ("fraction", "locations", "agents", "steps", "epoch_s", "warmup_s",
+                                                    "refresh_s", "peak_rss_mb", "grad_finite", "point_wall_s", "error")}),
+                  flush=True)
+    if not a.no_synthtown:
+        r = _run_child(["--child-synthtown", "--threads", str(a.threads), "--synthtown-max-s", str(a.synthtown_max_s)],
+                       a.threads, a.synthtown_max_s + 600)
+        doc["synthtown"] = r
+        print(json.dumps(r), flush=True)
+    doc["bench_wall_s"] = round(time.perf_counter() - t_start, 1)
+    _summarise(doc)
+    _write(a.out, doc)
+    print(json.dumps({"fitted_exponent": doc["fitted_exponent"], "met": doc["met"]}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
