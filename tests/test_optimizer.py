@@ -106,3 +106,28 @@ def test_bad_options_are_reported(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("ConfigError:")
     assert main(["optimize", str(tmp_path / "missing.json"), "-o", str(tmp_path / "r")]) == 2
+
+
+def test_synthtown_learning_rises_converges_and_spreads_routes():
+    """The paper's learning test: on SynthTown the reward per episode rises and levels
+    off; people are at work during work hours, home afterwards, and use the parallel
+    routes instead of the one the plans prescribe."""
+    from dedp_sumo.importers.matsim import import_matsim
+
+    st = REPO / "networks" / "synthtown"
+    m = import_matsim(st / "network.xml", st / "plans.xml", sample_factor=0.2, step_s=120.0)
+    opt = EPOptimizer(m, OptimizeConfig(lr=0.5, inference="meanfield", controls=("departures", "routes"), epochs=10))
+    opt.run()
+    vals = [h["value"] / 50 for h in opt.history]
+    assert all(b >= a - 0.05 for a, b in zip(vals, vals[1:])), vals  # rises (no drop beyond noise)
+    assert vals[-1] - vals[0] > 5.0, vals  # measured: 264.2 -> 273.1 per agent
+    assert vals[-1] - vals[-4] < (vals[3] - vals[0]) / 2, vals  # levels off
+    tr = opt.evaluate()
+    pos = {l.id: int(opt.cm.position[i]) for i, l in enumerate(m.locations)}
+    at = lambda h: int(h * 3600 / m.time.step_s)
+    work, home = tr.mean[:, pos["fac:w@20"]], tr.mean[:, pos["fac:h@1"]]
+    assert float(work[at(9)]) > 49 and float(work[at(12)]) > 49.5
+    assert float(home[at(17.5)]) > 45 and float(home[at(23)]) > 49.5
+    roads = torch.stack([tr.mean[:, pos[f"link:{k}"]].sum() for k in range(2, 11)])
+    shares = roads / roads.sum()
+    assert float(shares.max()) < 0.5, shares  # the plans put everyone on link 6
