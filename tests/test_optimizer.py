@@ -131,3 +131,13 @@ def test_synthtown_learning_rises_converges_and_spreads_routes():
     roads = torch.stack([tr.mean[:, pos[f"link:{k}"]].sum() for k in range(2, 11)])
     shares = roads / roads.sum()
     assert float(shares.max()) < 0.5, shares  # the plans put everyone on link 6
+
+
+@pytest.mark.parametrize("objective", ["finite", "discounted"])
+def test_neural_policy_improves_on_the_signal_problem(objective):
+    m = signal_model(n_a=40, n_b=20, steps=40, step_s=15.0)
+    opt = EPOptimizer(m, OptimizeConfig(policy="nn", objective=objective, gamma=0.99, epochs=8, lr=0.05, seed=3))
+    opt.run()
+    vals = [h["value"] for h in opt.history]
+    # measured: -10.32 -> -9.63 (finite), -9.84 -> -9.22 (discounted)
+    assert max(vals[-3:]) > vals[0] + 0.3, vals

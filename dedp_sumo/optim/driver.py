@@ -89,7 +89,8 @@ class EPOptimizer:
         self.policy = TablePolicy(self.cmap) if config.policy == "table" else NNPolicy(self.cmap)
         self.params = [p for p in self.policy.parameters() if p.requires_grad]
         self.objective = Objective(config.objective, config.gamma)
-        self.opt = torch.optim.Adam(self.params, lr=config.lr) if self.params else None
+        lr = config.lr * (0.1 if config.policy == "nn" else 1.0)  # see epoch(): NN steps are global
+        self.opt = torch.optim.Adam(self.params, lr=lr) if self.params else None
         self.betas = None
         self.refresh_snapshot = None
         self.epoch_index = 0
@@ -129,6 +130,10 @@ class EPOptimizer:
                 p.grad = None
             (-value / self.population).backward()
             if self.config.method == "adam":
+                if self.config.policy == "nn":
+                    # one network serves every step: its gradient sums over the whole
+                    # horizon, so bound the step as a trust region
+                    torch.nn.utils.clip_grad_norm_(self.params, 1.0)
                 self.opt.step()
             else:
                 self._em_step(float(value))
