@@ -141,3 +141,16 @@ def test_neural_policy_improves_on_the_signal_problem(objective):
     vals = [h["value"] for h in opt.history]
     # measured: -10.32 -> -9.63 (finite), -9.84 -> -9.22 (discounted)
     assert max(vals[-3:]) > vals[0] + 0.3, vals
+
+
+def test_em_step_improves_monotonically_towards_the_optimum():
+    m = parallel_routes_model(steps=40, step_s=15.0)
+    opt = EPOptimizer(m, OptimizeConfig(controls=("routes", "departures"), route_interval_s=1e9, epochs=15, method="em",
+                                        em_relaxation=20.0, inference="meanfield"))
+    opt.run()
+    vals = [h["value"] for h in opt.history]
+    assert all(b > a for a, b in zip(vals, vals[1:])), vals  # measured -19.93 -> -18.15
+    tr = opt.evaluate()
+    ev = [i for i, e in enumerate(m.events) if e.diverge >= 0]
+    f = tr.flows.sum(0)[ev]
+    assert abs(float(f[0] / f.sum()) - 2 / 3) < 0.06  # from 0.98 (the plans' split); measured 0.704

@@ -41,7 +41,7 @@ class OptimizeConfig:
     device: str = "cpu"
     method: str = "adam"  # "adam" | "em"
     lr: float = 0.1
-    em_relaxation: float = 2.0
+    em_relaxation: float = 2.0  # the paper used 5 (SynthTown) and 2 (Berlin)
     inference: str = "ep"  # "ep" (forward x backward reweighting) | "meanfield"
     ep_refresh: int = 10  # epochs between backward-message refreshes
     ep_sweeps: int = 2  # forward-backward sweeps per refresh (Algorithm 1's inner loop)
@@ -91,6 +91,10 @@ class EPOptimizer:
         self.objective = Objective(config.objective, config.gamma)
         lr = config.lr * (0.1 if config.policy == "nn" else 1.0)  # see epoch(): NN steps are global
         self.opt = torch.optim.Adam(self.params, lr=lr) if self.params else None
+        if config.method == "em":
+            if config.policy != "table":
+                raise ConfigError("--method em re-estimates table rates; use --policy table (or --method adam for nn)")
+            self._sig_opt = torch.optim.Adam([self.policy.sig], lr=lr)
         self.betas = None
         self.refresh_snapshot = None
         self.epoch_index = 0
@@ -136,7 +140,7 @@ class EPOptimizer:
                     torch.nn.utils.clip_grad_norm_(self.params, 1.0)
                 self.opt.step()
             else:
-                self._em_step(float(value))
+                self._em_step(float(value.detach()))
         v = float(value.detach())
         self.history.append({"epoch": self.epoch_index, "value": v, "wall_s": time.perf_counter() - t0})
         self.epoch_index += 1
@@ -144,13 +148,49 @@ class EPOptimizer:
 
     @torch.no_grad()
     def _em_step(self, value: float) -> None:
-        # grad log U = grad U / U with the shifted (positive) objective; the exposure
-        # E_q[G] per parameter is approximated by the population (per-agent scaling)
+        """Over-relaxed EM re-estimate of the categorical controls.
+
+        For a control that spreads ``N`` events over categories with weights ``w``
+        (departure intervals of a facility; the branches of a diverge in one
+        interval), the E-step counts are ``E_q[N_k] = w_k (d log U / d w_k + lambda)``
+        with lambda fixing the total; in terms of the softmax logits theta this is
+        ``E_q[N_k] = d log U / d theta_k + w_k N``, so the M-step is
+        ``w_new = w + (d log U / d theta) / N`` and the over-relaxed step moves
+        ``lambda_relax`` times as far (ep-notes section 3: the EM step is a
+        preconditioned gradient step).  U is the objective shifted to be positive.
+        Green shares are not rates of a linear event law (they cap a min()), so they
+        keep the gradient (Adam) step.
+        """
+        from dedp_sumo.optim.policies import _segment_softmax
+
+        pol, cmap, cm = self.policy, self.cmap, self.cm
         u = value + self.shift
         lam = self.config.em_relaxation
-        for p in self.params:
-            g = -p.grad * self.population / u  # d log U / d theta
-            p.add_(lam * g * self.population / max(1.0, float(self.cm.H)) * 10.0)
+        scale = self.population / max(u, 1e-9)  # grads hold d(-U/pop)/d theta
+
+        def relax(w, g, n, seg=None, groups=None):
+            w_new = (w + lam * (-g * scale) / n.clamp(min=1e-9)).clamp(min=1e-9)
+            if seg is None:
+                return w_new / w_new.sum(1, keepdim=True)
+            z = torch.zeros(groups, w.shape[1], dtype=w.dtype, device=w.device).index_add(0, seg, w_new)
+            return w_new / z[seg]
+
+        if pol.dep.grad is not None and pol.dep.numel():
+            w = torch.softmax(cmap.base_dep_logit + pol.dep, dim=1)
+            w_new = relax(w, pol.dep.grad, cmap.dep_total[:, None])
+            pol.dep.copy_(torch.log(w_new) - cmap.base_dep_logit)
+        if pol.div.grad is not None and pol.div.numel():
+            traj = self.evaluate()
+            k = torch.arange(cm.H, device=cm.device) // cmap.route_interval
+            ev_flow = traj.flows[:, cmap.div_events]  # [H, E_div]
+            per_iv = torch.zeros(pol.div.shape[1], ev_flow.shape[1], dtype=cm.dtype, device=cm.device).index_add(0, k, ev_flow).T
+            n = torch.zeros(cm.n_diverges, per_iv.shape[1], dtype=cm.dtype, device=cm.device).index_add(0, cmap.div_seg, per_iv)[cmap.div_seg]
+            w = _segment_softmax(cmap.base_div_logit[:, None] + pol.div, cmap.div_seg, cm.n_diverges)
+            w_new = relax(w, pol.div.grad, n, cmap.div_seg, cm.n_diverges)
+            pol.div.copy_(torch.log(w_new) - cmap.base_div_logit[:, None])
+        if pol.sig.grad is not None and pol.sig.numel():
+            with torch.enable_grad():
+                self._sig_opt.step()
 
     def converged(self) -> bool:
         w = self.config.converge_window
