@@ -23,6 +23,18 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 
 
+@pytest.fixture(autouse=True, scope="session")
+def one_thread():
+    """The test models are tiny: intra-op threads only spin (5-15x slower on a loaded
+    2-core machine), so every test runs torch on one thread."""
+    import torch
+
+    n = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(n)
+
+
 def find_sumo_home() -> Path | None:
     """``$SUMO_HOME`` if it has a bin/ folder, else the eclipse-sumo wheel's, else None."""
     env = os.environ.get("SUMO_HOME")

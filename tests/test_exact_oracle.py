@@ -32,15 +32,6 @@ from models import chain_model, link, parallel_routes_model, signal_model, trips
 F64 = torch.float64
 
 
-@pytest.fixture(autouse=True, scope="module")
-def one_thread():
-    """Tiny tensors: intra-op threads only spin (5-15x slower on a loaded 2-core box)."""
-    n = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(n)
-
-
 def setup(model, dtype=F64, controls=("departures", "routes", "signals")):
     cm = compile_model(model, dtype=dtype)
     pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long)

@@ -41,15 +41,6 @@ RUNS = 400
 MF_SD, MF_ABS, LOOSE_SD = 0.25, 0.05, 0.6
 
 
-@pytest.fixture(autouse=True, scope="module")
-def one_thread():
-    """Tiny tensors: intra-op threads only spin (5-15x slower on a loaded 2-core box)."""
-    n = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(n)
-
-
 # ----------------------------------------------------------------------------- sampler
 def test_sampler_conserves_population_and_respects_bounds():
     cm, eng, cmap = setup(congested_model(), dtype=torch.float32)

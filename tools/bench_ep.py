@@ -63,6 +63,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tools"))
+from benchinfo import commit, cpu_name  # noqa: E402
 
 TARGETS = {"berlin_epoch_s": 2.0, "peak_rss_gb": 4.0, "exponent": 1.15}
 FLOPS_PER_ENTRY = 8  # per matrix entry: ~6 elementwise (incl. exp) + 2 for the mat-vec
@@ -225,27 +227,10 @@ def child_synthtown(max_s: float, threads: int) -> dict:
 # --------------------------------------------------------------------------- parent
 
 
-def _commit() -> str:
-    try:
-        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT, capture_output=True,
-                               text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-    return head + ("-dirty" if dirty else "")
-
-
 def _machine(threads: int) -> dict:
     import torch
 
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
+    cpu = cpu_name()
     mem = None
     try:
         mem = round(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30, 1)
@@ -385,7 +370,7 @@ def main(argv=None) -> int:
         a.no_synthtown = True
     t_start = time.perf_counter()
     doc = {
-        "figure": "ep_epoch", "machine": _machine(a.threads), "commit": _commit(),
+        "figure": "ep_epoch", "machine": _machine(a.threads), "commit": commit(),
         "config": "OptimizeConfig() defaults: table policy, adam, EP with ep_refresh=10, ep_sweeps=2, float32, cpu",
         "flops_formula": f"{PASSES} * H * sum_b(n_b * S_b^2) * 2 matrices * {FLOPS_PER_ENTRY} flops/entry",
         "matmul_gflops": matmul_gflops(a.threads),

@@ -21,6 +21,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from make_grid import ROOT, netgenerate, random_trips  # noqa: E402
+from benchinfo import commit, cpu_name  # noqa: E402
 
 _CHILD = r"""
 import json, resource, sys, time
@@ -46,26 +47,8 @@ print(json.dumps({"import_s": dt, "peak_rss_mb": rss, "edges": len(m.road_links)
 """
 
 
-def _commit() -> str:
-    """HEAD, with "+dirty" when the working tree has uncommitted changes; "unknown" outside git."""
-    try:
-        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT, capture_output=True,
-                               text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-    return head + ("+dirty" if dirty else "")
-
-
 def _machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
+    cpu = cpu_name()
     return f"{platform.system()} {platform.machine()}, {cpu}, {os.cpu_count()} CPUs, Python {platform.python_version()}"
 
 
@@ -87,7 +70,7 @@ def run(grid: int, trips: int, repeats: int) -> list[dict]:
                 "events": r["events"], "import_s": round(r["import_s"], 3), "peak_rss_mb": round(r["peak_rss_mb"], 1),
                 "routing_s": round(r["routing_s"], 3), "build_model_s": round(r["build_model_s"], 3),
                 "read_s": round(r["import_s"] - r["routing_s"] - r["build_model_s"], 3),
-                "net_mb": round(net.stat().st_size / 2**20, 2), "machine": _machine(), "commit": _commit(),
+                "net_mb": round(net.stat().st_size / 2**20, 2), "machine": _machine(), "commit": commit(),
             })
         return out
 
