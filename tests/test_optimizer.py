@@ -154,3 +154,37 @@ def test_em_step_improves_monotonically_towards_the_optimum():
     ev = [i for i, e in enumerate(m.events) if e.diverge >= 0]
     f = tr.flows.sum(0)[ev]
     assert abs(float(f[0] / f.sum()) - 2 / 3) < 0.06  # from 0.98 (the plans' split); measured 0.704
+
+
+def test_ctrl_c_leaves_a_checkpoint_that_resume_continues(tmp_path):
+    """SIGINT in the middle of a run: exit 130, outputs of the last complete epoch, and
+    --resume reaches the same training.csv as an uninterrupted run."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    m = signal_model(n_a=30, n_b=10, steps=30)
+    model_file = tmp_path / "m.json"
+    save_model(m, model_file)
+    run, ref = tmp_path / "run", tmp_path / "ref"
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    cmd = [sys.executable, "-m", "dedp_sumo", "optimize", str(model_file), "--epochs", "400", "--no-progress"]
+    p = subprocess.Popen(cmd + ["-o", str(run)], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (run / "checkpoint.pt").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 130, err
+    assert "interrupted" in out
+    done = list(csv.DictReader(open(run / "training.csv")))
+    assert 1 <= len(done) < 400 and (run / "policy.pt").is_file()
+    n = len(done) + 2
+    assert main(["optimize", str(model_file), "--epochs", str(n), "--no-progress", "-o", str(run), "--resume"]) == 0
+    assert main(["optimize", str(model_file), "--epochs", str(n), "--no-progress", "-o", str(ref)]) == 0
+    resumed = [r["value"] for r in csv.DictReader(open(run / "training.csv"))]
+    reference = [r["value"] for r in csv.DictReader(open(ref / "training.csv"))]
+    assert resumed == reference and len(resumed) == n

@@ -227,6 +227,17 @@ def child_synthtown(max_s: float, threads: int) -> dict:
 # --------------------------------------------------------------------------- parent
 
 
+def _code_hash() -> str:
+    """sha256 of the package sources: detects edits made while the benchmark runs."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for f in sorted((ROOT / "dedp_sumo").rglob("*.py")):
+        h.update(f.relative_to(ROOT).as_posix().encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
 def _machine(threads: int) -> dict:
     import torch
 
@@ -272,9 +283,10 @@ def _fit(xs, ys) -> float | None:
     return round(sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx, 3) if sxx > 0 else None
 
 
-def _run_child(args: list[str], threads: int, timeout: float) -> dict:
+def _run_child(args: list[str], threads: int, timeout: float, extra_env: dict | None = None) -> dict:
     with tempfile.TemporaryDirectory(prefix="inductor-") as cache:
-        env = dict(os.environ, TORCHINDUCTOR_CACHE_DIR=cache, OMP_NUM_THREADS=str(threads), MKL_NUM_THREADS=str(threads))
+        env = dict(os.environ, TORCHINDUCTOR_CACHE_DIR=cache, OMP_NUM_THREADS=str(threads), MKL_NUM_THREADS=str(threads),
+                   **(extra_env or {}))
         try:
             res = subprocess.run([sys.executable, str(Path(__file__).resolve()), *args], capture_output=True, text=True,
                                  env=env, timeout=timeout)
@@ -322,9 +334,22 @@ def _summarise(doc: dict) -> None:
         "locations_amortized": _fit([r["locations"] for r in loc], [r["amortized_epoch_s"] for r in loc]),
         "steps_amortized": _fit([r["steps"] for r in stp], [r["amortized_epoch_s"] for r in stp]),
     }
+    # per-step time = overhead + cost per kernel-matrix entry (location sweep)
+    xs = [r["sum_n_S2"] for r in loc]
+    ys = [r["epoch_s"] / r["steps"] for r in loc]
+    if len(xs) >= 2:
+        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+        sxx = sum((x - mx) ** 2 for x in xs)
+        b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx else 0.0
+        doc["per_step_model"] = {
+            "formula": "epoch_s / steps = overhead + per_entry * sum_b(n_b S_b^2), least squares over the location sweep",
+            "overhead_ms": round((my - b * mx) * 1e3, 3), "per_entry_ns": round(b * 1e9, 3),
+        }
+    codes = {r.get("code") for r in doc["records"] if r.get("code")}
+    doc["code_changed_during_run"] = len(codes) > 1
     berlin = [r for r in recs if r.get("sweep") == "both"]
     b = berlin[0] if berlin else None
-    peak = max((r["peak_rss_mb"] for r in recs), default=None)
+    peak = max((r["peak_rss_mb"] for r in recs if r.get("sweep") != "variant"), default=None)
     ex = doc["fitted_exponent"]
     doc["met"] = {
         "berlin_epoch_s": (b["epoch_s"] <= TARGETS["berlin_epoch_s"]) if b else None,
@@ -336,6 +361,9 @@ def _summarise(doc: dict) -> None:
     if b:
         doc["berlin"] = {k: b[k] for k in ("locations", "agents", "steps", "epoch_s", "amortized_epoch_s", "warmup_s",
                                            "refresh_s", "peak_rss_mb", "grad_finite")}
+    var = [r for r in recs if r.get("sweep") == "variant"]
+    if var:
+        doc["berlin_malloc_variant"] = {k: var[-1][k] for k in ("malloc", "epoch_s", "warmup_s", "refresh_s", "peak_rss_mb")}
     doc["full_steps"] = full_steps
 
 
@@ -348,7 +376,10 @@ def main(argv=None) -> int:
     ap.add_argument("--epochs", type=int, default=1, help="timed epochs per point (the minimum is reported)")
     ap.add_argument("--child-timeout", type=float, default=1200.0)
     ap.add_argument("--synthtown-max-s", type=float, default=300.0)
-    ap.add_argument("--no-synthtown", action="store_true")
+    ap.add_argument("--parts", default="sweep,synthtown",
+                    help="comma list of: sweep (the size points), synthtown (to convergence), malloc (the full point "
+                         "again with MALLOC_MMAP_THRESHOLD_=65536, to separate allocator retention from live memory)")
+    ap.add_argument("--merge", action="store_true", help="add to the records already in --out instead of starting afresh")
     ap.add_argument("--quick", action="store_true", help="smoke test: 1/8 network, 60 and 120 steps, no SynthTown")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     ap.add_argument("--child-steps", type=int, help=argparse.SUPPRESS)
@@ -365,10 +396,12 @@ def main(argv=None) -> int:
     fractions = [float(x) for x in a.fractions.split(",")]
     steps = [int(x) for x in a.steps.split(",") if x]
     full_H = 1440
+    parts = set(a.parts.split(","))
     if a.quick:
         fractions, steps, full_H = [0.125], [60], 120
-        a.no_synthtown = True
+        parts.discard("synthtown")
     t_start = time.perf_counter()
+    old = json.loads(a.out.read_text()) if a.merge and a.out.is_file() else None
     doc = {
         "figure": "ep_epoch", "machine": _machine(a.threads), "commit": commit(),
         "config": "OptimizeConfig() defaults: table policy, adam, EP with ep_refresh=10, ep_sweeps=2, float32, cpu",
@@ -377,29 +410,45 @@ def main(argv=None) -> int:
         "matmul_gflops_by_threads": {str(t): matmul_gflops(t) for t in sorted({1, os.cpu_count() or 1})},
         "targets": TARGETS, "records": [], "synthtown": None,
     }
+    if old:
+        doc["records"], doc["synthtown"] = old.get("records", []), old.get("synthtown")
+        doc["runs"] = old.get("runs", [])
+    run_info = {"parts": sorted(parts), "commit": doc["commit"], "started": time.strftime("%Y-%m-%dT%H:%M:%S")}
+    doc.setdefault("runs", []).append(run_info)
     with tempfile.TemporaryDirectory(prefix="bench-ep-") as tmp:
-        models = _make_models(Path(tmp), sorted(set(fractions) | {max(fractions)}))
         top = max(fractions)
+        want = set(fractions) if "sweep" in parts else ({top} if "malloc" in parts else set())
+        models = _make_models(Path(tmp), sorted(want))
         # the full point first, so that it is measured even if the run is cut short
-        points = [(top, full_H, "both")] + [(f, full_H, "locations") for f in sorted(fractions) if f != top]
-        points += [(top, h, "steps") for h in sorted(steps) if h != full_H]
-        for f, h, sweep in points:
+        points = []
+        if "sweep" in parts:
+            points += [(top, full_H, "both", None)] + [(f, full_H, "locations", None) for f in sorted(fractions) if f != top]
+            points += [(top, h, "steps", None) for h in sorted(steps) if h != full_H]
+        if "malloc" in parts:
+            points.append((top, full_H, "variant", {"MALLOC_MMAP_THRESHOLD_": "65536"}))
+        for f, h, sweep, env in points:
             t = time.perf_counter()
+            code = _code_hash()
             r = _run_child(["--child", str(models[f]), "--child-steps", str(h), "--epochs", str(a.epochs),
-                            "--threads", str(a.threads)], a.threads, a.child_timeout)
-            r.update({"fraction": f, "sweep": sweep, "point_wall_s": round(time.perf_counter() - t, 1)})
+                            "--threads", str(a.threads)], a.threads, a.child_timeout, env)
+            r.update({"fraction": f, "sweep": sweep, "point_wall_s": round(time.perf_counter() - t, 1),
+                      "malloc": " ".join(f"{k}={v}" for k, v in env.items()) if env else "glibc default",
+                      "commit": commit(), "code": code if code == _code_hash() else "changed during the point"})
             doc["records"].append(r)
             _summarise(doc)
             _write(a.out, doc)
             print(json.dumps({k: r.get(k) for k in ("fraction", "locations", "agents", "steps", "epoch_s", "warmup_s",
                                                     "refresh_s", "peak_rss_mb", "grad_finite", "point_wall_s", "error")}),
                   flush=True)
-    if not a.no_synthtown:
+    if "synthtown" in parts:
+        code = _code_hash()
         r = _run_child(["--child-synthtown", "--threads", str(a.threads), "--synthtown-max-s", str(a.synthtown_max_s)],
                        a.threads, a.synthtown_max_s + 600)
+        r.update({"commit": commit(), "code": code if code == _code_hash() else "changed during the run"})
         doc["synthtown"] = r
+        _write(a.out, doc)
         print(json.dumps(r), flush=True)
-    doc["bench_wall_s"] = round(time.perf_counter() - t_start, 1)
+    run_info["wall_s"] = round(time.perf_counter() - t_start, 1)
     _summarise(doc)
     _write(a.out, doc)
     print(json.dumps({"fitted_exponent": doc["fitted_exponent"], "met": doc["met"]}))
