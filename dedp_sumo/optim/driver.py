@@ -161,7 +161,7 @@ class EPOptimizer:
         Green shares are not rates of a linear event law (they cap a min()), so they
         keep the gradient (Adam) step.
         """
-        from dedp_sumo.optim.policies import _segment_softmax
+        from dedp_sumo.optim.policies import segment_softmax
 
         pol, cmap, cm = self.policy, self.cmap, self.cm
         u = value + self.shift
@@ -185,7 +185,7 @@ class EPOptimizer:
             ev_flow = traj.flows[:, cmap.div_events]  # [H, E_div]
             per_iv = torch.zeros(pol.div.shape[1], ev_flow.shape[1], dtype=cm.dtype, device=cm.device).index_add(0, k, ev_flow).T
             n = torch.zeros(cm.n_diverges, per_iv.shape[1], dtype=cm.dtype, device=cm.device).index_add(0, cmap.div_seg, per_iv)[cmap.div_seg]
-            w = _segment_softmax(cmap.base_div_logit[:, None] + pol.div, cmap.div_seg, cm.n_diverges)
+            w = segment_softmax(cmap.base_div_logit[:, None] + pol.div, cmap.div_seg, cm.n_diverges)
             w_new = relax(w, pol.div.grad, n, cmap.div_seg, cm.n_diverges)
             pol.div.copy_(torch.log(w_new) - cmap.base_div_logit[:, None])
         if pol.sig.grad is not None and pol.sig.numel():

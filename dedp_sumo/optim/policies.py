@@ -33,7 +33,7 @@ MIN_SHARE = 0.02  # unused alternatives start slightly open so their gradient is
 CURVE_FLOOR = 1e-5
 
 
-def _segment_softmax(logits: torch.Tensor, seg: torch.Tensor, n: int) -> torch.Tensor:
+def segment_softmax(logits: torch.Tensor, seg: torch.Tensor, n: int) -> torch.Tensor:
     # the shift only guards exp against overflow; softmax is invariant to it, so it
     # carries no gradient
     with torch.no_grad():
@@ -115,10 +115,10 @@ class ControlMap(nn.Module):
         split = cm.split0 if div_logit.dim() == 1 else cm.split0[:, None].expand(-1, div_logit.shape[1])
         if self.div_events.numel():
             tot = self.div_total[self.div_seg]
-            sh = _segment_softmax(div_logit, self.div_seg, cm.n_diverges) * (tot if div_logit.dim() == 1 else tot[:, None])
+            sh = segment_softmax(div_logit, self.div_seg, cm.n_diverges) * (tot if div_logit.dim() == 1 else tot[:, None])
             split = split.index_put((self.div_events,), sh)
         if sig_logit.numel():
-            soft = _segment_softmax(sig_logit, cm.phase_signal, self.nsig)
+            soft = segment_softmax(sig_logit, cm.phase_signal, self.nsig)
             col = (lambda x: x) if sig_logit.dim() == 1 else (lambda x: x[:, None])
             green = torch.minimum(col(cm.phase_min) + col(self.sig_free[cm.phase_signal]) * soft, col(cm.phase_max))
         else:
