@@ -41,6 +41,12 @@ SynthTown (``networks/synthtown`` imported with ``--sample-factor 0.2``) is run 
 convergence with ``EPOptimizer(model, OptimizeConfig()).run()`` (stopped after
 ``--synthtown-max-s`` seconds if it has not converged by then).
 
+``--parts`` picks what runs: ``sweep`` (the seven size points, about 23 min here),
+``synthtown`` (about 6 min to convergence here), ``malloc`` (the full point again with
+``MALLOC_MMAP_THRESHOLD_=65536``, separating glibc's retention of freed heap from live
+memory); ``--merge`` adds to an existing ``--out``.  The recorded ``benchmarks/ep.json``
+came from ``--parts sweep`` then ``--merge --parts malloc,synthtown --synthtown-max-s 1200``.
+
 Results go to ``--out`` atomically after every point, so an interrupted run keeps
 what it measured.  The machine is shared with other processes; ``loadavg`` is
 recorded before and after every point.
@@ -410,10 +416,13 @@ def main(argv=None) -> int:
         "matmul_gflops_by_threads": {str(t): matmul_gflops(t) for t in sorted({1, os.cpu_count() or 1})},
         "targets": TARGETS, "records": [], "synthtown": None,
     }
+    run_info = {"parts": sorted(parts), "commit": doc["commit"], "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
+                "matmul_gflops": doc["matmul_gflops"], "matmul_gflops_by_threads": doc["matmul_gflops_by_threads"]}
     if old:
+        # machine, commit and matmul rate stay those of the first run; each run keeps its own in "runs"
+        doc.update({k: old[k] for k in ("machine", "commit", "matmul_gflops", "matmul_gflops_by_threads") if k in old})
         doc["records"], doc["synthtown"] = old.get("records", []), old.get("synthtown")
         doc["runs"] = old.get("runs", [])
-    run_info = {"parts": sorted(parts), "commit": doc["commit"], "started": time.strftime("%Y-%m-%dT%H:%M:%S")}
     doc.setdefault("runs", []).append(run_info)
     with tempfile.TemporaryDirectory(prefix="bench-ep-") as tmp:
         top = max(fractions)
