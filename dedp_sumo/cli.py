@@ -8,6 +8,7 @@ tracebacks.
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import sys
 from pathlib import Path
@@ -65,16 +66,15 @@ def build_parser() -> argparse.ArgumentParser:
     imp.add_argument("-o", "--output", type=Path, required=True, help="model file to write (.json or .json.gz)")
     imp.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
-    _add_optimize(sub)
+    for name, module, help_ in SUBCOMMANDS:
+        importlib.import_module(module).add_arguments(sub.add_parser(name, help=help_))
     return p
 
 
-def _add_optimize(sub) -> None:
-    try:
-        from dedp_sumo.commands.optimize import add_arguments
-    except ImportError:  # pragma: no cover - optimizer not built yet
-        return
-    add_arguments(sub.add_parser("optimize", help="learn control rates with the EP optimizer"))
+#: (name, module with add_arguments(parser), help); each module sets ``run`` on its parser
+SUBCOMMANDS = (
+    ("optimize", "dedp_sumo.commands.optimize", "learn control rates with the EP optimizer"),
+)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
