@@ -20,7 +20,7 @@ import pytest
 
 from dedp_sumo.inference.compiled import compile_model
 from dedp_sumo.inference.ep import Engine, backward_messages, ep_value, forward_messages
-from dedp_sumo.inference.kernel import event_flows, own_kernels
+from dedp_sumo.inference.kernel import _binomial_pmf, _binomial_step, event_flows, own_kernels
 from dedp_sumo.model.build import RawMovement, RawPlan, build_model
 from dedp_sumo.model.core import Scoring, TimeGrid
 from dedp_sumo.optim.policies import ControlMap, TablePolicy
@@ -256,10 +256,10 @@ def test_ep_gradient_matches_finite_differences(kind, betas_ep):
 
 
 # ----------------------------------------------------------------------------- marginals
-def congested_model():
+def congested_model(in_cap=10.0, in_storage=30):
     # 24 agents released at once, 10 s steps, r1/r2 pass 2 / 1 veh per step and store
     # 6 / 4 (K = 6 / 4): several events per step, supports truncated at K < N
-    links = [link("in", 100, 20, 10.0, storage=30), link("r1", 400, 10, 0.2, storage=6),
+    links = [link("in", 100, 20, in_cap, storage=in_storage), link("r1", 400, 10, 0.2, storage=6),
              link("r2", 400, 10, 0.1, storage=4), link("out", 100, 20, 10.0, storage=30)]
     mv = [RawMovement("in", "r1"), RawMovement("in", "r2"), RawMovement("r1", "out"), RawMovement("r2", "out")]
     plans = trips(16, ["in", "r1", "out"]) + [RawPlan(f"u{i}", p.activities, p.legs)
@@ -291,10 +291,47 @@ def test_marginals_stay_proper_distributions(betas_ep):
         inflow = torch.zeros(cm.M).index_add(0, cm.dst, flows)
         for b, a, lv in zip(cm.buckets, al, leave):
             sl = slice(b.start, b.stop)
-            B, A, surv = own_kernels(b, a, lv, inflow[sl])
-            raw = torch.bmm(surv[:, None, :], A)[:, 0, :]
+            if b.family == "binomial":
+                raw = _binomial_pmf(b, _binomial_step(b, a, lv, inflow[sl])[0])
+            else:
+                B, A, surv = own_kernels(b, a, lv, inflow[sl])
+                raw = torch.bmm(surv[:, None, :], A)[:, 0, :]
             assert torch.allclose(raw.sum(-1), torch.ones(raw.shape[0]), atol=1e-5)
             assert float(raw.min()) >= 0.0 and float(raw[~b.valid].abs().sum()) == 0.0
+    assert {b.family for b in cm.buckets} == {"exact", "binomial"}  # the 24-user origin is binomial
+
+
+def test_binomial_facilities_against_full_kernel_and_monte_carlo():
+    """The binomial facility family against the full kernel, on the congested model
+    with a congested exit from the origin: its departures given its own count are
+    thinned by spillback, so the spread of its marginal matters (without congestion the
+    two agree to 1e-14).  Measured: counts differ by at most 0.66 individuals (of 24),
+    values by 0.14%; against 20,000 Monte Carlo runs the mean absolute count error is
+    0.181 (binomial) vs 0.170 (full kernel), both dominated by the mean-field
+    projection itself.  Bounds: 1.0 individual, 0.5%, and at most 1.25x the full
+    kernel's error."""
+    from dedp_sumo.simulate.sampler import BatchedTablePolicy, sample_trajectories
+
+    model = congested_model(in_cap=0.3, in_storage=8)
+    res = {}
+    for fam in ("binomial", "exact"):
+        cm = compile_model(model, dtype=F64, binomial_facility_states=32 if fam == "binomial" else None)
+        pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long)
+        eng = Engine(cm, pos, compile=False)
+        cmap = ControlMap(model, cm, ("departures", "routes"), route_interval_s=1e9, departure_interval_s=50.0)
+        pol = TablePolicy(cmap)
+        tr = forward_messages(eng, pol)
+        tr_ep = forward_messages(eng, pol, betas=backward_messages(eng, pol, tr))
+        res[fam] = (cm.to_model_order(tr.mean.T).T, tr.value, cm.to_model_order(tr_ep.mean.T).T, tr_ep.value)
+        if fam == "exact":
+            mc = sample_trajectories(cm, eng, BatchedTablePolicy(pol), 20000, seed=1)
+            mc_mean = cm.to_model_order(mc.mean.T).T
+    (mb, vb, eb, veb), (mx, vx, ex, vex) = res["binomial"], res["exact"]
+    assert {b.family for b in compile_model(model, binomial_facility_states=32).buckets} == {"exact", "binomial"}
+    assert float((mb - mx).abs().max()) < 1.0 and float((eb - ex).abs().max()) < 1.0
+    assert vb == pytest.approx(vx, rel=5e-3) and veb == pytest.approx(vex, rel=5e-3)
+    err_b, err_x = float((mb - mc_mean).abs().mean()), float((mx - mc_mean).abs().mean())
+    assert err_b <= 1.25 * err_x, (err_b, err_x)
 
 
 # ----------------------------------------------------------------------------- log-likelihood

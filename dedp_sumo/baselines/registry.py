@@ -9,6 +9,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable
 
+from dedp_sumo.baselines.max_pressure import prepare_max_pressure
+from dedp_sumo.baselines.routes import prepare_due, prepare_shortest_path
+from dedp_sumo.baselines.signals import prepare_actuated, prepare_delay_based, prepare_webster
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.replay.plan import ReplayPlan, Scenario
 
@@ -20,6 +23,12 @@ def _original(scenario: Scenario, work_dir: Path) -> ReplayPlan:
 #: name -> prepare(scenario, work_dir) -> ReplayPlan
 BASELINES: dict[str, Callable[[Scenario, Path], ReplayPlan]] = {
     "original": _original,
+    "actuated": prepare_actuated,
+    "delay_based": prepare_delay_based,
+    "webster": prepare_webster,
+    "max_pressure": prepare_max_pressure,
+    "shortest_path": prepare_shortest_path,
+    "due": prepare_due,
 }
 
 

@@ -26,8 +26,18 @@ class Bucket:
     size: int  # number of states (K_max + 1)
     K: torch.Tensor  # [n] per-location max count
     log_binom_thin: torch.Tensor  # [S, S] log C(k, s), -inf above the diagonal
-    log_binom_arrive: torch.Tensor  # [n, S, S] log C(K-s, k'-s), -inf where impossible
+    log_binom_arrive: torch.Tensor  # [n, S, S] log C(K-s, k'-s), -inf where impossible ([0] for binomial buckets)
     valid: torch.Tensor  # [n, S] bool, k <= K
+    #: "exact": the full projected kernel (thinning x arrivals, [n, S, S]);
+    #: "binomial": the marginal is projected on Binomial(K, m / K) after every step
+    family: str = "exact"
+    log_binom_K: torch.Tensor | None = None  # [n, S] log C(K, k), -inf above K (binomial buckets)
+
+    @property
+    def kernel_entries(self) -> int:
+        """Kernel entries one step computes: the cost unit of a step."""
+        n = self.stop - self.start
+        return n * self.size * self.size if self.family == "exact" else n * self.size
 
 
 @dataclass
@@ -66,6 +76,10 @@ class CompiledModel:
     device: torch.device
     dtype: torch.dtype
 
+    @property
+    def kernel_entries(self) -> int:
+        return sum(b.kernel_entries for b in self.buckets)
+
     def to_model_order(self, flat: torch.Tensor) -> torch.Tensor:
         """Reorder a tensor whose first axis is flat order into model order."""
         return flat[torch.as_tensor(self.position, device=flat.device)]
@@ -92,37 +106,61 @@ def support_sizes(model: Model) -> np.ndarray:
     return K
 
 
+#: facilities with this many states or more use the binomial family (see compile_model)
+BINOMIAL_FACILITY_STATES = 32
+
+
 def _bucket_sizes(K: np.ndarray) -> np.ndarray:
     """Round supports up to the next power of two (at least 4) to form buckets."""
     s = np.maximum(4, 2 ** np.ceil(np.log2(K + 1))).astype(np.int64)
     return s
 
 
-def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.float32) -> CompiledModel:
+def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.float32,
+                  binomial_facility_states: int | None = BINOMIAL_FACILITY_STATES) -> CompiledModel:
+    """``binomial_facility_states``: facilities with at least this many states carry a
+    Binomial(K, m / K) marginal instead of a free one (``None``: every location exact).
+
+    A facility's rates are linear in its count (each occupant leaves on its own), so
+    its mean evolves exactly under the projection and the reward, linear in the count,
+    only sees the mean; what the projection changes is the spread, and the binomial
+    is the widest spread with that mean.  It turns the facility's O(S^2) kernel into
+    O(S): on a city the facilities, whose supports are their number of users, hold
+    most of the kernel entries (95% on the Berlin-size scenario).
+    """
     dev = torch.device(device)
     M = len(model.locations)
     K = support_sizes(model)
     sizes = _bucket_sizes(K)
-    order = np.lexsort((np.arange(M), sizes))
+    is_fac = np.array([not l.is_link for l in model.locations])
+    binom = is_fac & (sizes >= binomial_facility_states) if binomial_facility_states is not None else np.zeros(M, bool)
+    order = np.lexsort((np.arange(M), binom, sizes))
     position = np.empty(M, dtype=np.int64)
     position[order] = np.arange(M)
     buckets = []
     start = 0
-    for size in np.unique(sizes[order]):
-        n = int((sizes == size).sum())
+    lg = lambda x: torch.lgamma(x.to(torch.float64) + 1)
+    for size, fam_binom in sorted({(int(sizes[i]), bool(binom[i])) for i in range(M)}):
+        n = int(((sizes == size) & (binom == fam_binom)).sum())
         Kb = torch.as_tensor(K[order[start:start + n]], device=dev)
         s = torch.arange(size, device=dev)
-        lg = lambda x: torch.lgamma(x.to(torch.float64) + 1)
         kk, ss = s[:, None], s[None, :]
         thin = lg(kk) - lg(ss) - lg((kk - ss).clamp(min=0))
         thin = torch.where(ss <= kk, thin, torch.tensor(-math.inf, dtype=torch.float64, device=dev))
-        free = (Kb[:, None] - s[None, :])  # [n, S] free slots after s survivors
-        j = s[None, None, :] - s[None, :, None]  # k' - s
-        F = free[:, :, None]
-        arr = lg(F.clamp(min=0)) - lg(j.clamp(min=0)) - lg((F - j).clamp(min=0))
-        ok = (j >= 0) & (j <= F) & (F >= 0)
-        arr = torch.where(ok, arr, torch.tensor(-math.inf, dtype=torch.float64, device=dev))
-        buckets.append(Bucket(start, start + n, int(size), Kb, thin.to(dtype), arr.to(dtype), s[None, :] <= Kb[:, None]))
+        valid = s[None, :] <= Kb[:, None]
+        if fam_binom:
+            KK = Kb[:, None]
+            lbk = torch.where(valid, lg(KK) - lg(s[None, :]) - lg((KK - s[None, :]).clamp(min=0)), torch.tensor(-math.inf, dtype=torch.float64, device=dev))
+            buckets.append(Bucket(start, start + n, int(size), Kb, thin.to(dtype), torch.zeros(0, dtype=dtype, device=dev), valid,
+                                  family="binomial", log_binom_K=lbk.to(dtype)))
+        else:
+            free = (Kb[:, None] - s[None, :])  # [n, S] free slots after s survivors
+            j = s[None, None, :] - s[None, :, None]  # k' - s
+            F = free[:, :, None]
+            arr = lg(F.clamp(min=0)) - lg(j.clamp(min=0)) - lg((F - j).clamp(min=0))
+            ok = (j >= 0) & (j <= F) & (F >= 0)
+            arr = torch.where(ok, arr, torch.tensor(-math.inf, dtype=torch.float64, device=dev))
+            buckets.append(Bucket(start, start + n, int(size), Kb, thin.to(dtype), arr.to(dtype), valid))
         start += n
 
     locs = [model.locations[i] for i in order]

@@ -18,6 +18,7 @@ eagerly.  Both give the same numbers.
 """
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 from dataclasses import dataclass
@@ -69,7 +70,7 @@ def _want_compile(cm: CompiledModel, compile: bool | None) -> bool:
     env = os.environ.get("DEDP_COMPILE")
     if env is not None:
         return env not in ("0", "false", "no")
-    work = sum((b.stop - b.start) * b.size * b.size for b in cm.buckets) * cm.H
+    work = cm.kernel_entries * cm.H
     return work > 5e7
 
 
@@ -85,17 +86,20 @@ class Engine:
         dep_of_loc[dep_facility_positions] = torch.arange(len(dep_facility_positions), device=cm.device)
         self.dep_of_loc = torch.where(dep_of_loc < 0, torch.full_like(dep_of_loc, len(dep_facility_positions)), dep_of_loc)
         self.index = event_index(cm)
-        per_step = sum((b.stop - b.start) * b.size * b.size for b in cm.buckets)
+        per_step = cm.kernel_entries
         if cm.device.type == "cpu" and per_step < 2e6 and "OMP_NUM_THREADS" not in os.environ:
             # small tensors: intra-op threads cost more in synchronisation than they
             # gain, and oversubscribe a shared machine badly
             torch.set_num_threads(1)
-        self._core = self._core_eager
-        if _want_compile(cm, compile):
-            self._core = torch.compile(self._core_eager, dynamic=False)
-            self._compiled = True
-        else:
-            self._compiled = False
+        # one compiled graph per pass kind (grad or not, EP or mean field); dynamo keeps each
+        self._compiled = _want_compile(cm, compile)
+        self._fns = {"core": self._core_eager, "back": self._back_eager}
+        if self._compiled:
+            self._fns = {k: torch.compile(f, dynamic=False) for k, f in self._fns.items()}
+
+    @property
+    def compiled(self) -> bool:
+        return self._compiled
 
     def departed(self, flows: torch.Tensor) -> torch.Tensor:
         """Expected departures per departure control in one step."""
@@ -112,20 +116,43 @@ class Engine:
         m = means(self.cm, new)
         return tuple(new), flows, self.departed(flows), m, (w * m).sum()
 
-    def core(self, alphas, betas, ctrl: StepControls, w, fused: bool = False):
-        """One step: (new alphas, flows, departures, means, expected reward).
+    def _back_eager(self, alphas: tuple, dep_prob, split, green, beta_next: tuple):
+        flows, leave = event_flows(self.cm, list(alphas), StepControls(dep_prob, split, green), self.dep_of_loc, self.index)
+        return tuple(propagate_transposed(self.cm, list(alphas), flows, leave, list(beta_next)))
 
-        ``fused`` selects the compiled variant; only the differentiable objective asks
-        for it, so one compiled graph serves a whole run (evaluation-only passes run
-        eagerly rather than paying for more compilations)."""
-        args = (tuple(alphas), None if betas is None else tuple(betas), ctrl.dep_prob, ctrl.split, ctrl.green, w)
-        if fused and self._compiled:
+    def _call(self, name: str, *args):
+        if self._compiled:
             try:
-                return self._core(*args)
+                with _recompute_in_graph():
+                    return self._fns[name](*args)
             except Exception as e:  # no C compiler / unsupported backend: same maths, eagerly
                 log.warning("torch.compile failed (%s); running eagerly", type(e).__name__)
-                self._core, self._compiled = self._core_eager, False
-        return self._core_eager(*args)
+                self._compiled = False
+                self._fns = {"core": self._core_eager, "back": self._back_eager}
+        return self._fns[name](*args)
+
+    def core(self, alphas, betas, ctrl: StepControls, w):
+        """One step forward: (new alphas, flows, departures, means, expected reward)."""
+        return self._call("core", tuple(alphas), None if betas is None else tuple(betas), ctrl.dep_prob, ctrl.split, ctrl.green, w)
+
+    def back(self, alphas, ctrl: StepControls, beta_next):
+        """One step of eq. 3 without the reward term: each location's kernel applied to beta_{t+1}."""
+        return self._call("back", tuple(alphas), ctrl.dep_prob, ctrl.split, ctrl.green, tuple(beta_next))
+
+
+def _memory_budget_available() -> bool:
+    cfg = getattr(getattr(torch, "_functorch", None), "config", None)
+    return cfg is not None and hasattr(cfg, "activation_memory_budget")
+
+
+def _recompute_in_graph():
+    """Let the compiled graph's backward recompute the [n, S, S] kernel matrices from
+    the step's inputs instead of saving them: fused recomputation is cheap, and it
+    keeps the saved state of a whole horizon at O(M S) per step, which replaces the
+    (much slower) Python-level checkpointing."""
+    if _memory_budget_available():
+        return torch._functorch.config.patch(activation_memory_budget=0.0)
+    return contextlib.nullcontext()
 
 
 def begin_pass(policy) -> None:
@@ -198,8 +225,7 @@ def backward_messages(engine: Engine, policy: Policy, traj: Trajectory, objectiv
     for t in range(cm.H - 1, -1, -1):
         alphas = traj.alphas[t]
         ctrl = policy(t, traj.mean[t], traj.departed[t])
-        flows, leave = event_flows(cm, alphas, ctrl, engine.dep_of_loc, engine.index)
-        nxt = propagate_transposed(cm, alphas, flows, leave, betas[t + 1])
+        nxt = engine.back(alphas, ctrl, betas[t + 1])
         betas[t] = [rtilde(t, b) + n for b, n in zip(cm.buckets, nxt)]
     # add the other components' (count-independent) share of the mixture
     out = []
@@ -208,6 +234,11 @@ def backward_messages(engine: Engine, policy: Policy, traj: Trajectory, objectiv
         total = exp_own.sum()
         out.append([bt + (total - exp_own[b.start:b.stop])[:, None] + 1e-12 for b, bt in zip(cm.buckets, betas[t])])
     return out
+
+
+#: below this many kernel entries per pass the whole autograd graph is kept (no
+#: checkpoint recompute); the saved tensors cost about 16 bytes per entry
+KEEP_GRAPH_WORK = float(os.environ.get("DEDP_KEEP_GRAPH_WORK", 2e7))
 
 
 def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | None = None, chunk: int = 60) -> torch.Tensor:
@@ -225,14 +256,15 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
         v = torch.zeros((), dtype=cm.dtype, device=cm.device)
         for t in range(t0, t1):
             ctrl = policy(t, m, departed)
-            al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, cm.reward[:, t + 1], fused=True)
+            al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, cm.reward[:, t + 1])
             departed = departed + dep
             v = v + r * wt[t + 1]
         return (v, departed, *al)
 
     departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)
     # small problems keep the whole graph: recomputing costs more than the memory saved
-    keep = sum((b.stop - b.start) * b.size * b.size for b in cm.buckets) * cm.H < 2e7
+    keep = cm.kernel_entries * cm.H < KEEP_GRAPH_WORK
+    keep = keep or (engine.compiled and _memory_budget_available())
     for t0 in range(0, cm.H, chunk):
         t1 = min(cm.H, t0 + chunk)
         if torch.is_grad_enabled() and not keep:

@@ -66,6 +66,27 @@ class EventIndex:
     to_link: list[torch.Tensor]  # per bucket: positions (within the bucket's events) whose target is a link
     receive: torch.Tensor  # [M, S_link] receiving capacity R(y) of every location at count y
     link_size: int
+    #: binomial buckets' support size -> (grid counts [G], hat-function weights [G, S]):
+    #: their acceptance given the own count is evaluated on G counts and interpolated
+    accept_grid: dict[int, tuple[torch.Tensor, torch.Tensor]]
+
+
+#: own counts at which a binomial bucket's acceptance is evaluated (then interpolated):
+#: acceptance is a smooth average over the receiver's count, while binomial buckets
+#: have up to hundreds of states
+ACCEPT_GRID = 16
+
+
+def _hat_interpolation(S: int, G: int, device, dtype) -> tuple[torch.Tensor, torch.Tensor]:
+    grid = torch.linspace(0, S - 1, G, device=device, dtype=torch.float64).round().long().unique()
+    k = torch.arange(S, device=device, dtype=torch.float64)
+    g = grid.to(torch.float64)
+    hi = torch.searchsorted(g, k).clamp(1, len(g) - 1)
+    w_hi = ((k - g[hi - 1]) / (g[hi] - g[hi - 1])).clamp(0, 1)
+    W = torch.zeros(len(g), S, dtype=torch.float64, device=device)
+    W[hi - 1, torch.arange(S)] += 1 - w_hi
+    W[hi, torch.arange(S)] += w_hi
+    return grid, W.to(dtype)
 
 
 def event_index(cm: CompiledModel) -> EventIndex:
@@ -80,7 +101,9 @@ def event_index(cm: CompiledModel) -> EventIndex:
     S = max(link_buckets) if link_buckets else 1
     y = torch.arange(S, device=cm.device, dtype=cm.dtype)
     R = torch.minimum(cm.cap_step.clamp(max=1e12)[:, None], cm.storage.clamp(max=1e12)[:, None] - y[None, :]).clamp(min=0)
-    return EventIndex(evs, locs, sigs, tol, R, S)
+    grids = {b.size: _hat_interpolation(b.size, ACCEPT_GRID, cm.device, cm.dtype)
+             for b in cm.buckets if b.family == "binomial" and b.size > ACCEPT_GRID}
+    return EventIndex(evs, locs, sigs, tol, R, S, grids)
 
 
 def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, dep_of_loc: torch.Tensor, ix: EventIndex):
@@ -115,10 +138,14 @@ def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, d
         acc = d
         if tl.numel():
             e, j = ev[tl], cm.dst[ev[tl]]
-            dv = (D[j] - dem[e])[:, None] + d[tl]  # [e', S]
+            interp = ix.accept_grid.get(b.size) if b.family == "binomial" else None
+            d_tl = d[tl] if interp is None else d[tl][:, interp[0]]  # [e', S or G]
+            dv = (D[j] - dem[e])[:, None] + d_tl
             R = ix.receive[j][:, None, :]
             ratio = torch.where(dv[:, :, None] > 0, R / torch.maximum(dv[:, :, None], R).clamp(min=1e-30), torch.ones_like(R))
             rho = (Q[j][:, None, :] * ratio).sum(-1)
+            if interp is not None:
+                rho = rho @ interp[1]
             acc = d.index_put((tl,), d[tl] * rho)
         flows = flows.index_put((ev,), (q[loc] * acc).sum(-1))
         leave.append(torch.zeros(b.stop - b.start, b.size, dtype=dt, device=dev).index_add(0, loc, acc))
@@ -156,24 +183,58 @@ def own_kernels(b, a: torch.Tensor, leave: torch.Tensor, inflow: torch.Tensor):
     return B, A, surv
 
 
+def _binomial_step(b, a: torch.Tensor, leave: torch.Tensor, inflow: torch.Tensor):
+    """Binomial bucket: the mean after thinning and arrivals, and E[X' | X = k].
+
+    Same arrival law as the exact kernel: the survivors' free slots fill with
+    probability ``p_in = min(1, inflow / E[free])``."""
+    k = torch.arange(b.size, device=a.device, dtype=a.dtype)
+    Kf = b.K.to(a.dtype)
+    kept = (k[None, :] - leave).clamp(min=0)  # [n, S] survivors given k
+    surv = (a * kept).sum(-1)
+    free = (Kf - surv).clamp(min=0)
+    pin = inflow / torch.maximum(free, inflow).clamp(min=1e-30)
+    return surv + free * pin, kept + (Kf[:, None] - kept) * pin[:, None]
+
+
+def _binomial_pmf(b, mean: torch.Tensor) -> torch.Tensor:
+    Kf = b.K.to(mean.dtype)
+    th = (mean / Kf.clamp(min=1)).clamp(0.0, 1.0)[:, None]
+    k = torch.arange(b.size, device=mean.device, dtype=mean.dtype)[None, :]
+    return torch.exp(b.log_binom_K + k * _log(th) + (Kf[:, None] - k).clamp(min=0) * _log(1 - th))
+
+
 def propagate(cm: CompiledModel, alphas: list[torch.Tensor], flows: torch.Tensor, leave) -> list[torch.Tensor]:
     """Apply every location's projected kernel to its forward marginal."""
     in_m = inflows(cm, flows)
     new = []
     for b, a, lv in zip(cm.buckets, alphas, leave):
-        _, A, surv = own_kernels(b, a, lv, in_m[b.start:b.stop])
-        nxt = torch.bmm(surv[:, None, :], A)[:, 0, :]
+        if b.family == "binomial":
+            nxt = _binomial_pmf(b, _binomial_step(b, a, lv, in_m[b.start:b.stop])[0])
+        else:
+            _, A, surv = own_kernels(b, a, lv, in_m[b.start:b.stop])
+            nxt = torch.bmm(surv[:, None, :], A)[:, 0, :]
         new.append(nxt / nxt.sum(-1, keepdim=True).clamp(min=1e-30))
     return new
 
 
 def propagate_transposed(cm: CompiledModel, alphas, flows, leave, beta_next):
-    """Each location's projected kernel applied backwards: (B A) beta."""
+    """Each location's projected kernel applied backwards: (B A) beta.
+
+    Binomial buckets take ``E[beta(X') | X = k]`` as beta at ``E[X' | X = k]``
+    (linear interpolation on the grid): exact while beta is affine in the count,
+    which it is for the linear rewards and linear facility rates."""
     in_m = inflows(cm, flows)
     res = []
     for b, a, lv, bn in zip(cm.buckets, alphas, leave, beta_next):
-        B, A, _ = own_kernels(b, a, lv, in_m[b.start:b.stop])
-        res.append(torch.bmm(B, torch.bmm(A, bn[:, :, None]))[:, :, 0])
+        if b.family == "binomial":
+            x = _binomial_step(b, a, lv, in_m[b.start:b.stop])[1].clamp(0, b.size - 1)
+            lo = x.floor().clamp(max=b.size - 2).long() if b.size > 1 else x.floor().long()
+            w = x - lo.to(x.dtype)
+            res.append(bn.gather(1, lo) * (1 - w) + bn.gather(1, (lo + 1).clamp(max=b.size - 1)) * w)
+        else:
+            B, A, _ = own_kernels(b, a, lv, in_m[b.start:b.stop])
+            res.append(torch.bmm(B, torch.bmm(A, bn[:, :, None]))[:, :, 0])
     return res
 
 

@@ -71,6 +71,9 @@ class RunSpec:
     seed: int
     out_dir: Path
     timeout_s: float = 1800.0
+    #: the scenario's :class:`~dedp_sumo.model.core.Model`, handed to the worker so that it
+    #: need not parse the model file again (None: the worker reads ``scenario.model_file``)
+    model: Any = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,191 @@
+"""Run many SUMO runs side by side, each in its own process, and survive their faults.
+
+libsumo runs one simulation per process, and SUMO can crash (a segfault, the OOM
+killer), fail (an error in a scenario file) or hang; so every run is a subprocess
+``python -m dedp_sumo.replay.worker SPEC.pkl`` in its own process group:
+
+* a run killed by a signal becomes ``RunResult(ok=False, reason="killed by SIGKILL")``;
+* one still running after its ``timeout_s`` has its whole process group killed and
+  becomes ``reason="timeout after 600 s"``;
+* one that exits non-zero reports SUMO's error line (or the worker's last line).
+
+The other runs go on.  Every run is fixed by its spec (scenario, plan, seed), so
+results do not depend on the number of workers or the order in which runs finish;
+``run_all`` returns them in the order of ``specs``.
+
+Backends are pluggable (:data:`BACKENDS`): ``local`` is the process pool here; a
+backend is ``callable(specs, workers, progress) -> list[RunResult]`` and can reuse
+:func:`execute` (one run, synchronously, same fault handling), e.g. as a Ray task.
+"""
+from __future__ import annotations
+
+import json
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Sequence
+
+from dedp_sumo.atomic import atomic_write
+from dedp_sumo.errors import ConfigError
+from dedp_sumo.replay.plan import RunResult, RunSpec
+
+SPEC_FILE = "spec.pkl"
+LOG_FILE = "worker.log"
+POLL_S = 0.05
+
+
+def _signal_name(signum: int) -> str:
+    try:
+        return signal.Signals(signum).name
+    except ValueError:
+        return f"signal {signum}"
+
+
+def _env() -> dict[str, str]:
+    env = dict(os.environ)
+    # every worker is one SUMO process; intra-op threads of numpy/torch only compete
+    for k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+        env.setdefault(k, "1")
+    # the worker must import this very package, also when it is not installed
+    root = str(Path(__file__).resolve().parents[2])
+    env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    return env
+
+
+@dataclass
+class _Running:
+    spec: RunSpec
+    proc: subprocess.Popen
+    started: float
+    log: object
+
+
+def launch(spec: RunSpec) -> _Running:
+    out = Path(spec.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "metrics.json").unlink(missing_ok=True)
+    with atomic_write(out / SPEC_FILE, "wb") as fh:
+        pickle.dump(spec, fh)
+    log = open(out / LOG_FILE, "wb")
+    proc = subprocess.Popen([sys.executable, "-m", "dedp_sumo.replay.worker", str(out / SPEC_FILE)], stdout=log,
+                            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True, env=_env())
+    return _Running(spec, proc, time.monotonic(), log)
+
+
+def _kill_group(proc: subprocess.Popen) -> None:
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.wait()
+
+
+def _last_line(out: Path) -> str:
+    """Why a worker failed: SUMO's own first error line (SUMO prints it on the worker's
+    stderr, also when it fails before its --error-log is open), else the worker's
+    one-line error, else its last line."""
+    p = out / LOG_FILE
+    if not p.is_file():
+        return ""
+    lines = [l.strip() for l in p.read_text(errors="replace").splitlines() if l.strip()]
+    sumo = [l for l in lines if l.startswith("Error:")]
+    if sumo:
+        return sumo[0]
+    for l in reversed(lines):
+        name, sep, msg = l.partition(": ")
+        if sep and name.endswith("Error") and name.isidentifier():
+            # the worker's own report names SUMO's failure; anything else keeps its type
+            return msg if name == "SimulationError" else l
+    return lines[-1] if lines else ""
+
+
+def finish(run: _Running, timed_out: bool = False) -> RunResult:
+    """The result of a finished (or, with ``timed_out``, just killed) run."""
+    spec, out = run.spec, Path(run.spec.out_dir)
+    wall = time.monotonic() - run.started
+    run.log.close()
+    rc = run.proc.returncode
+    if timed_out:
+        return RunResult(spec.plan.policy, spec.seed, False, f"timeout after {spec.timeout_s:g} s", wall_s=wall)
+    if rc is not None and rc < 0:
+        return RunResult(spec.plan.policy, spec.seed, False, f"killed by {_signal_name(-rc)}", wall_s=wall)
+    if rc != 0:
+        return RunResult(spec.plan.policy, spec.seed, False, _last_line(out) or f"worker exited with status {rc}", wall_s=wall)
+    try:
+        doc = json.loads((out / "metrics.json").read_text())
+    except (OSError, json.JSONDecodeError):
+        return RunResult(spec.plan.policy, spec.seed, False, "the worker exited without writing metrics.json", wall_s=wall)
+    return RunResult(spec.plan.policy, spec.seed, True, "", doc.get("metrics", {}), wall)
+
+
+def execute(spec: RunSpec) -> RunResult:
+    """One run, synchronously, with the same timeout and fault handling as the pool."""
+    r = launch(spec)
+    try:
+        r.proc.wait(timeout=spec.timeout_s)
+    except subprocess.TimeoutExpired:
+        _kill_group(r.proc)
+        return finish(r, timed_out=True)
+    except BaseException:
+        _kill_group(r.proc)
+        r.log.close()
+        raise
+    return finish(r)
+
+
+def run_local(specs: Sequence[RunSpec], workers: int, progress: bool = True) -> list[RunResult]:
+    from tqdm.auto import tqdm
+
+    workers = max(1, int(workers))
+    results: list[RunResult | None] = [None] * len(specs)
+    todo = list(range(len(specs)))
+    running: dict[int, _Running] = {}
+    failed = 0
+    bar = tqdm(total=len(specs), desc="validate", unit="run", disable=not progress, file=sys.stderr)
+    try:
+        while todo or running:
+            while todo and len(running) < workers:
+                i = todo.pop(0)
+                running[i] = launch(specs[i])
+            time.sleep(POLL_S)
+            now = time.monotonic()
+            for i in list(running):
+                r = running[i]
+                if r.proc.poll() is not None:
+                    res = finish(r)
+                elif now - r.started > r.spec.timeout_s:
+                    _kill_group(r.proc)
+                    res = finish(r, timed_out=True)
+                else:
+                    continue
+                del running[i]
+                results[i] = res
+                failed += not res.ok
+                bar.update(1)
+                bar.set_postfix(failed=failed, last=f"{res.policy}/{res.seed}")
+    finally:
+        for r in running.values():  # Ctrl-C: leave no SUMO behind
+            _kill_group(r.proc)
+            r.log.close()
+        bar.close()
+    return [r for r in results if r is not None]
+
+
+#: name -> callable(specs, workers, progress) -> list[RunResult] (in the order of specs)
+BACKENDS: dict[str, Callable[[Sequence[RunSpec], int, bool], list[RunResult]]] = {"local": run_local}
+
+
+def run_all(specs: Sequence[RunSpec], workers: int, backend: str = "local", progress: bool = True) -> list[RunResult]:
+    try:
+        fn = BACKENDS[backend]
+    except KeyError:
+        raise ConfigError(f"--backend {backend}: unknown backend; choose from {', '.join(BACKENDS)}") from None
+    outs = [Path(s.out_dir).resolve() for s in specs]
+    if len(set(outs)) != len(outs):
+        raise ConfigError("run specs share an out_dir; give every run its own folder")
+    return fn(list(specs), workers, progress)

@@ -1,0 +1,215 @@
+"""``report.json``, ``report.md`` and the plots of a validation.
+
+Everything is written atomically, and a report is written whatever failed: a
+policy whose runs all failed appears with ``null`` metrics and its reasons.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from dedp_sumo.atomic import atomic_write
+from dedp_sumo.replay.metrics import METRIC_KEYS, interval
+from dedp_sumo.replay.plan import RunResult
+
+#: extra per-run metrics carried into the report (with their intervals)
+EXTRA_KEYS = ("reward", "time_loss_s", "depart_delay_s", "unfinished", "vehicles", "teleports")
+
+LABELS = {
+    "delay_s": "delay (s)", "travel_time_s": "travel time (s)", "waiting_time_s": "waiting (s)", "arrived": "arrived",
+    "never_inserted": "never inserted", "score": "score / agent", "reward": "model reward / agent",
+}
+
+
+def _clean(x):
+    """JSON without NaN/inf (they become null)."""
+    if isinstance(x, float):
+        return x if math.isfinite(x) else None
+    if isinstance(x, dict):
+        return {k: _clean(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_clean(v) for v in x]
+    if isinstance(x, (np.floating, np.integer)):
+        return _clean(x.item())
+    return x
+
+
+def policy_table(results: Sequence[RunResult], order: Sequence[str], notes: Mapping[str, str] | None = None) -> dict:
+    """Per policy: the mean of every metric over its successful runs, and 95 % intervals."""
+    out = {}
+    for name in order:
+        rs = [r for r in results if r.policy == name]
+        ok = [r for r in rs if r.ok]
+        entry: dict = {}
+        ci: dict = {}
+        for k in METRIC_KEYS + EXTRA_KEYS:
+            iv = interval(r.metrics.get(k) for r in ok)
+            entry[k] = iv["mean"]
+            ci[k] = [iv["lo"], iv["hi"]]
+        entry["interval95"] = ci
+        entry["runs_ok"] = len(ok)
+        entry["runs_failed"] = len(rs) - len(ok)
+        entry["seeds"] = sorted(r.seed for r in rs)
+        if notes and name in notes:
+            entry["notes"] = notes[name]
+        out[name] = entry
+    return out
+
+
+def _fmt(v, ci=None, digits=1) -> str:
+    if v is None:
+        return "n/a"
+    s = f"{v:.{digits}f}"
+    if ci and ci[0] is not None and ci[1] is not None:
+        s += f" ± {(ci[1] - ci[0]) / 2:.{digits}f}"
+    return s
+
+
+def markdown(report: dict) -> str:
+    sc = report["scenario"]
+    lines = [f"# Validation of {report.get('run_dir', '')} in SUMO", "",
+             f"Scenario `{sc['name']}` ({sc['sumocfg']}), SUMO `--scale {sc['scale']:g}`, {report['runs']} seeds "
+             f"({', '.join(map(str, report['seeds']))}), simulated {sc['begin_s']:g}-{sc['end_s']:g} s.  "
+             "Mean ± half-width of the 95 % t-interval over the seeds; delay = timeLoss + departDelay "
+             "(never inserted: end - depart), in SUMO vehicles.", ""]
+    keys = ["delay_s", "travel_time_s", "waiting_time_s", "arrived", "never_inserted"]
+    if any(p.get("score") is not None for p in report["policies"].values()):
+        keys.append("score")
+    if any(p.get("reward") is not None for p in report["policies"].values()):
+        keys.append("reward")
+    lines.append("| policy | runs ok | " + " | ".join(LABELS[k] for k in keys) + " |")
+    lines.append("|---|---|" + "---|" * len(keys))
+    for name, p in report["policies"].items():
+        cells = [_fmt(p.get(k), p["interval95"].get(k), 2 if k in ("score", "reward") else 1) for k in keys]
+        lines.append(f"| {name} | {p['runs_ok']}/{p['runs_ok'] + p['runs_failed']} | " + " | ".join(cells) + " |")
+    fid = report.get("fidelity") or {}
+    lines += ["", "## Fidelity (model prediction vs SUMO, dedp policy, model units)", ""]
+    if fid.get("r2") is not None or fid.get("mae") is not None:
+        lines.append("| locations | R^2 | MAE | points |")
+        lines.append("|---|---|---|---|")
+        lines.append(f"| all | {_fmt(fid.get('r2'), digits=3)} | {_fmt(fid.get('mae'), digits=3)} | {fid.get('n')} |")
+        for kind in ("link", "facility"):
+            if kind in fid:
+                k = fid[kind]
+                lines.append(f"| {kind} | {_fmt(k.get('r2'), digits=3)} | {_fmt(k.get('mae'), digits=3)} | {k.get('n')} |")
+        if fid.get("worst_locations"):
+            lines += ["", "Largest mean absolute errors: " + ", ".join(f"`{w['location']}` {w['mae']:.2f}" for w in fid["worst_locations"])]
+        if report.get("model_reward_per_agent") is not None:
+            lines += ["", f"The optimizer's reward per agent under its policy: {report['model_reward_per_agent']:.2f} predicted by the model; "
+                          f"the same reward of SUMO's counts under dedp: {_fmt(report['policies'].get('dedp', {}).get('reward'), digits=2)}."]
+    else:
+        lines.append(fid.get("note", "not computed"))
+    if report.get("failed"):
+        lines += ["", "## Failed runs", "", "| policy | seed | reason |", "|---|---|---|"]
+        for f in report["failed"]:
+            lines.append(f"| {f['policy']} | {f['seed'] if f['seed'] is not None else '-'} | {f['reason']} |")
+    lines += ["", "Plots: `distribution.png` (vehicles at each activity and on roads over the day), "
+                  "`fidelity.png` (predicted vs measured counts), `comparison.png` (policies with 95 % intervals)."]
+    return "\n".join(lines) + "\n"
+
+
+def write_json(path: Path, doc: dict) -> None:
+    with atomic_write(path) as fh:
+        json.dump(_clean(doc), fh, indent=1)
+        fh.write("\n")
+
+
+def _save(fig, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    plt.close(fig)
+    with atomic_write(path, "wb") as fh:
+        fh.write(buf.getvalue())
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_distribution(path: Path, times: np.ndarray, series: Mapping[str, Mapping[str, np.ndarray]],
+                      predicted: Mapping[str, np.ndarray] | None = None) -> None:
+    """The paper's Fig. 6: vehicles at each activity type and on roads over the day,
+    one panel per policy (``series[policy][kind] -> [T]``); the model's prediction for
+    ``dedp`` dashed."""
+    plt = _plt()
+    n = max(1, len(series))
+    cols = min(3, n)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False, sharey=True)
+    h = times / 3600.0
+    for ax, (name, kinds) in zip(axes.flat, series.items()):
+        for j, (kind, y) in enumerate(kinds.items()):
+            ax.plot(h, y, label=kind, color=f"C{j}")
+            if predicted and name == "dedp" and kind in predicted:
+                ax.plot(h, predicted[kind], ls="--", color=f"C{j}", alpha=0.7, label=f"{kind} (model)")
+        ax.set_title(name)
+        ax.set_xlabel("time of day (h)")
+        ax.grid(alpha=0.3)
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    axes[0][0].set_ylabel("vehicles (SUMO)")
+    axes[0][0].legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def plot_fidelity(path: Path, predicted: np.ndarray, measured: np.ndarray, kinds: Sequence[str], fid: dict) -> None:
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(4.8, 4.5))
+    kinds = np.asarray(kinds)
+    for j, kind in enumerate(sorted(set(kinds))):
+        sel = kinds == kind
+        ax.scatter(predicted[:, sel].ravel(), measured[:, sel].ravel(), s=3, alpha=0.3, color=f"C{j}", label=kind)
+    hi = float(np.nanmax([np.nanmax(predicted), np.nanmax(measured), 1.0]))
+    ax.plot([0, hi], [0, hi], color="k", lw=0.8)
+    r2 = fid.get("r2")
+    ax.set_title(f"R^2 = {r2:.3f}, MAE = {fid.get('mae', float('nan')):.3f}" if r2 is not None else "fidelity")
+    ax.set_xlabel("model prediction (individuals)")
+    ax.set_ylabel("SUMO measured x sample factor")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def plot_comparison(path: Path, policies: Mapping[str, dict]) -> None:
+    plt = _plt()
+    keys = ["delay_s"] + (["score"] if any(p.get("score") is not None for p in policies.values()) else [])
+    fig, axes = plt.subplots(1, len(keys), figsize=(4.5 * len(keys), 3.4), squeeze=False)
+    names = list(policies)
+    for ax, k in zip(axes[0], keys):
+        vals = [policies[n].get(k) for n in names]
+        err = []
+        for n, v in zip(names, vals):
+            lo, hi = policies[n]["interval95"].get(k, [None, None])
+            err.append((hi - lo) / 2 if lo is not None and hi is not None else 0.0)
+        x = np.arange(len(names))
+        ax.bar(x, [v if v is not None else 0.0 for v in vals], yerr=err, capsize=3,
+               color=["C3" if n.startswith("dedp") else "C0" for n in names])
+        ax.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
+        ax.set_ylabel(LABELS.get(k, k))
+        ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def write_distribution_csv(path: Path, times: np.ndarray, series: Mapping[str, Mapping[str, np.ndarray]]) -> None:
+    cols = [(p, k) for p, ks in series.items() for k in ks]
+    with atomic_write(path) as fh:
+        w = csv.writer(fh)
+        w.writerow(["time_s"] + [f"{p}:{k}" for p, k in cols])
+        for i, t in enumerate(times):
+            w.writerow([f"{t:g}"] + [f"{series[p][k][i]:.4g}" for p, k in cols])
