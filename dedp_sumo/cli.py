@@ -74,6 +74,7 @@ def build_parser() -> argparse.ArgumentParser:
 #: (name, module with add_arguments(parser), help); each module sets ``run`` on its parser
 SUBCOMMANDS = (
     ("optimize", "dedp_sumo.commands.optimize", "learn control rates with the EP optimizer"),
+    ("benchmark", "dedp_sumo.commands.benchmark", "compare EP with the PG, AC and GPS baselines (the paper's Table 1)"),
     ("validate", "dedp_sumo.commands.validate", "replay the learned policies and the baselines in SUMO and report"),
 )
 

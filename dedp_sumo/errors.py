@@ -6,11 +6,31 @@ and what to do about it, on one line.
 """
 from __future__ import annotations
 
+import re
+
+#: longest message kept whole; longer ones (a 5,000-character id quoted from a
+#: hostile file) keep their start and their end, where the fix is
+_MAX_MESSAGE = 2000
+_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
+
+
+def one_line(message: str) -> str:
+    """``message`` as one printable line: control characters (a newline that an
+    XML character reference put into an id, say) are escaped, a huge one shortened."""
+    s = _CONTROL.sub(lambda m: repr(m.group())[1:-1], str(message))
+    if len(s) > _MAX_MESSAGE:
+        s = s[: _MAX_MESSAGE // 2] + " [...] " + s[-_MAX_MESSAGE // 2 :]
+    return s
+
 
 class DedpError(Exception):
-    """Base class of every error the tool reports to users."""
+    """Base class of every error the tool reports to users; its message is always
+    one line (see :func:`one_line`)."""
 
     exit_code = 2
+
+    def __init__(self, message: object = "", *args: object) -> None:
+        super().__init__(one_line(str(message)), *args)
 
 
 class InputError(DedpError):

@@ -53,7 +53,8 @@ def test_optimize_cli_writes_sumo_native_outputs_and_resumes(tmp_path):
     model_file = tmp_path / "signal.json"
     save_model(m, model_file)
     run = tmp_path / "run"
-    assert main(["optimize", str(model_file), "--epochs", "3", "--no-progress", "-o", str(run)]) == 0
+    # --no-fallback: every learned output is written (the fallback has its own tests)
+    assert main(["optimize", str(model_file), "--epochs", "3", "--no-progress", "--no-fallback", "-o", str(run)]) == 0
     for f in ("policy.pt", "training.csv", "prediction.csv", "training.png", "signals.add.xml", "routes.rou.xml", "checkpoint.pt"):
         assert (run / f).is_file(), f
     rows = list(csv.DictReader(open(run / "training.csv")))
@@ -62,7 +63,7 @@ def test_optimize_cli_writes_sumo_native_outputs_and_resumes(tmp_path):
     assert pred[0][0] == "time_s" and len(pred) == m.time.steps + 2
     # a fresh run in the same folder is refused; --resume continues it
     assert main(["optimize", str(model_file), "--epochs", "3", "--no-progress", "-o", str(run)]) == 2
-    assert main(["optimize", str(model_file), "--epochs", "5", "--no-progress", "-o", str(run), "--resume"]) == 0
+    assert main(["optimize", str(model_file), "--epochs", "5", "--no-progress", "--no-fallback", "-o", str(run), "--resume"]) == 0
     rows2 = list(csv.DictReader(open(run / "training.csv")))
     assert len(rows2) == 5 and rows2[:3] == rows
     # uninterrupted reference: identical rows (bit-identical on the CPU)
@@ -136,7 +137,7 @@ def test_synthtown_learning_rises_converges_and_spreads_routes():
 @pytest.mark.parametrize("objective", ["finite", "discounted"])
 def test_neural_policy_improves_on_the_signal_problem(objective):
     m = signal_model(n_a=40, n_b=20, steps=40, step_s=15.0)
-    opt = EPOptimizer(m, OptimizeConfig(policy="nn", objective=objective, gamma=0.99, epochs=8, lr=0.05, seed=3))
+    opt = EPOptimizer(m, OptimizeConfig(policy="nn", objective=objective, gamma=0.99, epochs=8, lr=0.5, seed=3))
     opt.run()
     vals = [h["value"] for h in opt.history]
     # measured: -10.32 -> -9.63 (finite), -9.84 -> -9.22 (discounted)

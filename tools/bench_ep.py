@@ -24,14 +24,17 @@ the warm-up epoch, ``compile_s`` = warm-up - refresh - epoch (an estimate), and
 ``amortized_epoch_s`` = epoch + refresh / ep_refresh (one refresh every
 ``ep_refresh`` epochs).
 
-``flops_per_epoch`` estimates the kernel arithmetic of one timed epoch: per step
-and bucket of ``n`` locations with ``S`` states there are two ``[n, S, S]`` matrices
-(thinning B, arrivals A), each built elementwise (log-binomial + two products of
-count and log-probability + their sum + exp: ~6 flops per entry, exp counted as one)
-and applied as a batched mat-vec (2 flops per entry): 8 flops per entry and matrix;
-times 3 for the forward pass, its checkpoint recompute and the backward pass::
+``flops_per_epoch`` estimates the kernel arithmetic of one timed epoch.  Per step,
+a bucket of ``n`` locations with ``S`` states costs: for the full kernel two
+``[n, S, S]`` matrices (thinning B, arrivals A), each built elementwise (log-binomial
++ two products of count and log-probability + their sum + exp: ~6 flops per entry,
+exp counted as one) and applied as a batched mat-vec (2 flops): 8 flops per entry and
+matrix; for a binomial (facility) bucket ``n * S`` pmf entries at ~12 flops; and for
+every event into a link its acceptance table ``[S or G, S_link]`` at ~5 flops per
+entry.  Times 3 for the forward pass, the backward's in-graph recompute and the
+backward pass::
 
-    flops_per_epoch = 3 * H * sum_b (n_b * S_b**2) * 2 * 8
+    flops_per_epoch = 3 * H * (sum_exact 2 * 8 * n S^2 + sum_binomial 12 * n S + 5 * acceptance entries)
 
 The event-flow tables (``[events, S]`` and the acceptance tables against the link
 supports), the policy and the optimizer step are left out, so this is a lower bound
@@ -74,7 +77,21 @@ from benchinfo import commit, cpu_name  # noqa: E402
 
 TARGETS = {"berlin_epoch_s": 2.0, "peak_rss_gb": 4.0, "exponent": 1.15}
 FLOPS_PER_ENTRY = 8  # per matrix entry: ~6 elementwise (incl. exp) + 2 for the mat-vec
-PASSES = 3  # forward + checkpoint recompute + backward
+FLOPS_PER_PMF_ENTRY = 12
+FLOPS_PER_ACCEPT_ENTRY = 5
+PASSES = 3  # forward + in-graph recompute + backward
+
+
+def step_flops(cm, index) -> tuple[float, int]:
+    """(kernel flops of one step, acceptance-table entries of one step)."""
+    f = 0.0
+    accept = 0
+    for b, tl in zip(cm.buckets, index.to_link):
+        n = b.stop - b.start
+        f += 2 * FLOPS_PER_ENTRY * n * b.size ** 2 if b.family == "exact" else FLOPS_PER_PMF_ENTRY * n * b.size
+        g = len(index.accept_grid[b.size][0]) if b.family == "binomial" and b.size in index.accept_grid else b.size
+        accept += int(tl.numel()) * g * index.link_size
+    return f + FLOPS_PER_ACCEPT_ENTRY * accept, accept
 
 
 # --------------------------------------------------------------------------- child
@@ -167,17 +184,20 @@ def child(model_path: str, steps: int | None, epochs: int, threads: int, profile
         )
     epoch_s = min(times) if times else float("nan")
     nS2 = sum((b.stop - b.start) * b.size ** 2 for b in cm.buckets)
-    flops = PASSES * cm.H * nS2 * 2 * FLOPS_PER_ENTRY
+    f_step, accept = step_flops(cm, opt.engine.index)
+    flops = PASSES * cm.H * f_step
     s = model.summary()
     return {
         "locations": s["locations"], "road_links": s["road_links"], "facilities": s["facilities"], "agents": s["agents"],
         "events": s["events"], "diverges": s["diverges"], "steps": cm.H, "time_points": cm.H + 1, "step_s": cm.dt,
         "buckets": [[b.size, b.stop - b.start] for b in cm.buckets], "sum_n_S2": nS2,
+        "kernel_entries": cm.kernel_entries, "acceptance_entries": accept,
+        "families": [b.family for b in cm.buckets],
         "epoch_s": round(epoch_s, 3), "epoch_s_all": [round(x, 3) for x in times],
         "warmup_s": round(warmup_s, 3), "refresh_s": round(refresh_s, 3),
         "compile_s_est": round(max(0.0, warmup_s - refresh_s - epoch_s), 3),
         "amortized_epoch_s": round(epoch_s + refresh_s / max(1, cfg.ep_refresh), 3),
-        "init_s": round(init_s, 3), "load_s": round(load_s, 3), "compiled": bool(opt.engine._compiled),
+        "init_s": round(init_s, 3), "load_s": round(load_s, 3), "compiled": bool(opt.engine.compiled),
         "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1),
         "rss_after_load_mb": round(rss_loaded, 1),
         "flops_per_epoch": float(flops), "achieved_gflops": round(flops / epoch_s / 1e9, 3) if times else None,
@@ -341,14 +361,14 @@ def _summarise(doc: dict) -> None:
         "steps_amortized": _fit([r["steps"] for r in stp], [r["amortized_epoch_s"] for r in stp]),
     }
     # per-step time = overhead + cost per kernel-matrix entry (location sweep)
-    xs = [r["sum_n_S2"] for r in loc]
+    xs = [r.get("kernel_entries", r["sum_n_S2"]) + r.get("acceptance_entries", 0) for r in loc]
     ys = [r["epoch_s"] / r["steps"] for r in loc]
     if len(xs) >= 2:
         mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
         sxx = sum((x - mx) ** 2 for x in xs)
         b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx else 0.0
         doc["per_step_model"] = {
-            "formula": "epoch_s / steps = overhead + per_entry * sum_b(n_b S_b^2), least squares over the location sweep",
+            "formula": "epoch_s / steps = overhead + per_entry * (kernel entries + acceptance entries), least squares over the location sweep",
             "overhead_ms": round((my - b * mx) * 1e3, 3), "per_entry_ns": round(b * 1e9, 3),
         }
     codes = {r.get("code") for r in doc["records"] if r.get("code")}
@@ -411,7 +431,7 @@ def main(argv=None) -> int:
     doc = {
         "figure": "ep_epoch", "machine": _machine(a.threads), "commit": commit(),
         "config": "OptimizeConfig() defaults: table policy, adam, EP with ep_refresh=10, ep_sweeps=2, float32, cpu",
-        "flops_formula": f"{PASSES} * H * sum_b(n_b * S_b^2) * 2 matrices * {FLOPS_PER_ENTRY} flops/entry",
+        "flops_formula": f"{PASSES} * H * (sum_exact 2 * {FLOPS_PER_ENTRY} * n S^2 + sum_binomial {FLOPS_PER_PMF_ENTRY} * n S + {FLOPS_PER_ACCEPT_ENTRY} * acceptance entries)",
         "matmul_gflops": matmul_gflops(a.threads),
         "matmul_gflops_by_threads": {str(t): matmul_gflops(t) for t in sorted({1, os.cpu_count() or 1})},
         "targets": TARGETS, "records": [], "synthtown": None,

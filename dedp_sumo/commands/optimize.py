@@ -25,6 +25,7 @@ from dedp_sumo.errors import ConfigError, ModelFormatError
 from dedp_sumo.model.io import load_model
 from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
 from dedp_sumo.optim.export import policy_tables, save_policy
+from dedp_sumo.optim.fallback import MIN_GAIN_S_PER_AGENT
 from dedp_sumo.optim.policies import CONTROLS
 
 CHECKPOINT = "checkpoint.pt"
@@ -56,7 +57,10 @@ def _load_checkpoint(run_dir: Path) -> dict:
         raise ModelFormatError(f"{p}: damaged checkpoint ({type(e).__name__}); delete it and rerun without --resume") from None
 
 
-def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume: bool = False, progress: bool = True) -> OptimizeResult:
+def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume: bool = False, progress: bool = True,
+             fallback_margin_s: float | None = MIN_GAIN_S_PER_AGENT) -> OptimizeResult:
+    """``fallback_margin_s``: see :func:`write_outputs` (None keeps the learned controls
+    whatever the model predicts)."""
     model = load_model(model_file)
     run_dir = Path(run_dir)
     if resume:
@@ -103,14 +107,32 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
         if bar is not None:
             bar.close()
         signal.signal(signal.SIGTERM, previous)
-    outputs = write_outputs(opt, run_dir, str(model_file))
+    outputs = write_outputs(opt, run_dir, str(model_file), fallback_margin_s=fallback_margin_s)
     return OptimizeResult(run_dir, opt.epoch_index, opt.history[-1]["value"] if opt.history else float("nan"), interrupted, outputs)
 
 
-def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str) -> tuple[str, ...]:
+def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_margin_s: float | None = MIN_GAIN_S_PER_AGENT) -> tuple[str, ...]:
+    """Write RUN_DIR's outputs for the optimizer's current policy.
+
+    Unless ``fallback_margin_s`` is None, the learned controls are first compared in
+    the model with the scenario's own (:mod:`dedp_sumo.optim.fallback`): a control kind
+    whose predicted gain is not above the margin (seconds of travel per agent) falls
+    back, and its SUMO-native file is not written (a stale one is removed), so that
+    replaying RUN_DIR runs the scenario's own programs, routes or schedule.
+    ``prediction.csv`` is the model's prediction under what the outputs hold.
+    ``run.json`` records the decision under ``fallback``."""
+    from dedp_sumo.optim.fallback import adaptive_signals, decide, own_tables
+
     model, cm = opt.model, opt.cm
-    traj = opt.evaluate()
+    decision = decide(opt, fallback_margin_s) if fallback_margin_s is not None else None
+    fallen = decision.fallen_back if decision is not None else ()
+    # adaptive programs are kept as they are unless the fallback is off
+    adaptive = set(adaptive_signals(model)) if decision is not None and "signals" in opt.config.controls else set()
+    changed = bool(fallen) or bool(adaptive)
+    traj = decision.trajectory if changed else opt.evaluate()
     tables = policy_tables(opt, traj)
+    if changed:
+        tables = own_tables(opt, tables, fallen)
     written = []
     save_policy(run_dir / "policy.pt", opt, tables, model_file)
     written.append("policy.pt")
@@ -130,31 +152,62 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str) -> tuple[str
     written.append("prediction.csv")
     _plot_training(opt, run_dir / "training.png")
     written.append("training.png")
+    omitted = []
     if "signals" in opt.config.controls and model.signals:
-        from dedp_sumo.replay.sumo_outputs import write_signal_programs
+        if "signals" in fallen or len(adaptive) == len(model.signals):
+            omitted.append("signals.add.xml")
+        else:
+            from dedp_sumo.replay.sumo_outputs import write_signal_programs
 
-        write_signal_programs(model, tables["green"], tables["signal_interval_s"], run_dir / "signals.add.xml")
-        written.append("signals.add.xml")
+            sig_model, green = model, tables["green"]
+            if adaptive:
+                # only the fixed-time programs are rewritten; SUMO keeps running the others
+                keep = [i for i in range(len(model.signals)) if i not in adaptive]
+                rows = np.concatenate([np.arange(sum(len(s.green_phases) for s in model.signals[:i]),
+                                                 sum(len(s.green_phases) for s in model.signals[:i + 1])) for i in keep])
+                sig_model, green = replace(model, signals=tuple(model.signals[i] for i in keep)), np.asarray(green)[rows]
+            write_signal_programs(sig_model, green, tables["signal_interval_s"], run_dir / "signals.add.xml")
+            written.append("signals.add.xml")
     if ("departures" in opt.config.controls or "routes" in opt.config.controls) and model.agents:
-        from dedp_sumo.replay.sumo_outputs import assign_routes, departure_times, write_routes
+        # the route file carries departures and routes; it is left out when every
+        # kind it would carry is the scenario's own
+        carried = [k for k in ("departures", "routes") if decision is not None and k in decision.kinds]
+        if carried and all(k in fallen for k in carried):
+            omitted.append("routes.rou.xml")
+        else:
+            from dedp_sumo.replay.sumo_outputs import assign_routes, departure_times, write_routes
 
-        curve = tables["planned_curve"] if "departures" in opt.config.controls and tables["planned_curve"] is not None else None
-        deps = departure_times(model, curve) if curve is not None else {}
-        split = tables["split"]
-        iv = tables["route_interval_s"]
+            learned_deps = "departures" in opt.config.controls and "departures" not in fallen
+            curve = tables["planned_curve"] if learned_deps and tables["planned_curve"] is not None else None
+            deps = departure_times(model, curve) if curve is not None else {}
+            split = tables["split"]
+            iv = tables["route_interval_s"]
 
-        def split_at(di: int, t: float) -> dict[int, float]:
-            k = int(np.clip((t - model.time.begin_s) // iv, 0, split.shape[1] - 1))
-            return {e: float(split[e, k]) for e in model.diverges[di].events}
+            def split_at(di: int, t: float) -> dict[int, float]:
+                k = int(np.clip((t - model.time.begin_s) // iv, 0, split.shape[1] - 1))
+                return {e: float(split[e, k]) for e in model.diverges[di].events}
 
-        routes = assign_routes(model, split_at, deps)
-        write_routes(model, deps, routes, run_dir / "routes.rou.xml", _id_map(model_file, model))
-        written.append("routes.rou.xml")
+            # fallen-back routes: every leg keeps the demand's own route
+            routes = {} if "routes" in fallen else assign_routes(model, split_at, deps)
+            write_routes(model, deps, routes, run_dir / "routes.rou.xml", _id_map(model_file, model))
+            written.append("routes.rou.xml")
+    for name in omitted:
+        (run_dir / name).unlink(missing_ok=True)  # a stale file would be replayed as dedp
+    doc = {"model_file": model_file, "epochs": opt.epoch_index, "value": opt.history[-1]["value"] if opt.history else None,
+           "value_per_agent": (opt.history[-1]["value"] / opt.population) if opt.history else None,
+           "config": asdict(opt.config), "outputs": written}
+    if decision is not None:
+        doc["fallback"] = {**decision.to_json(), "omitted": omitted}
     with atomic_write(run_dir / "run.json") as fh:
-        json.dump({"model_file": model_file, "epochs": opt.epoch_index, "value": opt.history[-1]["value"] if opt.history else None,
-                   "value_per_agent": (opt.history[-1]["value"] / opt.population) if opt.history else None,
-                   "config": asdict(opt.config), "outputs": written}, fh, indent=2)
+        json.dump(doc, fh, indent=2)
     return tuple(written)
+
+
+def _read_fallback(run_dir: Path) -> dict | None:
+    try:
+        return json.loads((Path(run_dir) / "run.json").read_text()).get("fallback")
+    except (OSError, json.JSONDecodeError):
+        return None
 
 
 def _id_map(model_file: str, model) -> dict[str, str] | None:
@@ -196,12 +249,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--device", default="cpu", help="cpu or cuda")
     p.add_argument("--method", choices=("adam", "em"), default="adam", help="gradient ascent (adam) or over-relaxed EM step")
-    p.add_argument("--lr", type=float, default=0.1)
+    p.add_argument("--lr", type=float, default=OptimizeConfig.lr, help="Adam step size (NN policies use 1%% of it)")
     p.add_argument("--inference", choices=("ep", "meanfield"), default="ep")
     p.add_argument("--objective", choices=("finite", "discounted"), default="finite")
     p.add_argument("--gamma", type=float, default=1.0, help="discount factor for --objective discounted")
     p.add_argument("--route-interval", type=float, default=900.0, help="seconds per route-split control interval")
     p.add_argument("--signal-interval", type=float, default=900.0, help="seconds per signal control interval")
+    p.add_argument("--fallback-margin", type=float, default=MIN_GAIN_S_PER_AGENT, metavar="SECONDS",
+                   help="write the scenario's own controls of a kind unless the model predicts the learned ones save "
+                        f"more than this much travel per agent (default {MIN_GAIN_S_PER_AGENT:g} s)")
+    p.add_argument("--no-fallback", action="store_true", help="always write the learned controls")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("-o", "--output", type=Path, required=True, help="RUN_DIR")
     p.add_argument("--resume", action="store_true", help="continue the run in RUN_DIR from its checkpoint")
@@ -215,7 +272,16 @@ def _run(args) -> int:
         inference=args.inference, objective=args.objective, gamma=args.gamma, route_interval_s=args.route_interval,
         signal_interval_s=args.signal_interval,
     )
-    res = optimize(args.model, args.output, cfg, resume=args.resume, progress=not args.no_progress)
+    if args.fallback_margin < 0:
+        raise ConfigError(f"--fallback-margin {args.fallback_margin:g}: give a non-negative number of seconds")
+    res = optimize(args.model, args.output, cfg, resume=args.resume, progress=not args.no_progress,
+                   fallback_margin_s=None if args.no_fallback else args.fallback_margin)
     state = "interrupted; resume with --resume" if res.interrupted else "done"
     print(f"{res.run_dir}: {res.epochs} epochs, value {res.value:.3f} ({state}); wrote {', '.join(res.outputs)}")
+    fb = _read_fallback(res.run_dir)
+    if fb and fb.get("fallen_back"):
+        gains = ", ".join(f"{k} {fb['per_kind'][k]['gain']:.3g}" for k in fb["fallen_back"] if k in fb["per_kind"])
+        print(f"fallback: {', '.join(fb['fallen_back'])} kept as the scenario's own (the model predicts no gain over the "
+              f"margin {fb['margin']:.3g}: learned {fb['value_learned']:.6g} vs own {fb['value_own']:.6g}; gain per kind {gains}; "
+              f"see run.json)")
     return 130 if res.interrupted else 0

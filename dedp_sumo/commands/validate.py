@@ -8,7 +8,8 @@ same seeds ``seed .. seed + runs - 1``, each run in its own process
 per policy), ``fidelity.png`` (the model's predicted counts against SUMO's, dedp
 policy), ``comparison.png``, and ``runs/<policy>/seed<k>/`` with each run's SUMO
 outputs.  A run that crashes or hangs is listed with its reason; the report is
-written anyway.
+written anyway.  ``--backend ray`` runs the same runs as Ray tasks, on the cluster at
+``--ray-address`` or on a local Ray (:mod:`dedp_sumo.replay.ray_backend`).
 """
 from __future__ import annotations
 
@@ -65,9 +66,15 @@ def default_baselines(info, scenario: Scenario) -> tuple[str, ...]:
 def dedp_plan(info) -> ReplayPlan:
     routes, signals = info.output("routes.rou.xml"), info.output("signals.add.xml")
     what = [f for f, p in (("routes.rou.xml", routes), ("signals.add.xml", signals)) if p is not None]
+    notes = f"open loop: {', '.join(what) if what else 'no SUMO outputs (nothing to change)'} of {info.run_dir}"
+    fb = info.meta.get("fallback") or {}
+    if fb.get("fallen_back"):
+        notes += (f"; fallback to the scenario's own {', '.join(fb['fallen_back'])} (model value learned "
+                  f"{fb['value_learned']:.6g} vs own {fb['value_own']:.6g}, margin {fb['margin']:.3g})")
+    if fb.get("adaptive_signals_kept"):
+        notes += f"; {len(fb['adaptive_signals_kept'])} adaptive signal program(s) kept as they are"
     return ReplayPlan("dedp", route_files=(routes,) if routes is not None else None,
-                      additional_files=(signals,) if signals is not None else (),
-                      notes=f"open loop: {', '.join(what) if what else 'no SUMO outputs (nothing to change)'} of {info.run_dir}")
+                      additional_files=(signals,) if signals is not None else (), notes=notes)
 
 
 def _mean_counts(report_dir: Path, results: Sequence[RunResult], specs: Sequence[RunSpec], policy: str):
@@ -110,13 +117,15 @@ def validate(
     timeout_s: float = DEFAULT_TIMEOUT_S,
     end_s: float | None = None,
     backend: str = "local",
+    ray_address: str | None = None,
     progress: bool = True,
     extra_plans: Sequence[ReplayPlan] = (),
 ) -> ValidateResult:
     """Replay RUN_DIR's policies and the baselines in SUMO and write the report.
 
     ``end_s`` shortens the simulation (quick checks); ``extra_plans`` adds plans
-    (e.g. other methods' outputs, or fault injection) replayed like the others."""
+    (e.g. other methods' outputs, or fault injection) replayed like the others;
+    ``backend``/``ray_address``: see :func:`dedp_sumo.replay.pool.run_all`."""
     from dedp_sumo.baselines.registry import BASELINES, make_plan
     from dedp_sumo.replay import report as rep
     from dedp_sumo.replay.fidelity import fidelity, read_prediction
@@ -127,6 +136,14 @@ def validate(
         raise ConfigError(f"--runs {runs}: give at least one seed")
     if timeout_s <= 0:
         raise ConfigError(f"--timeout {timeout_s:g}: give a positive number of seconds")
+    if ray_address and backend != "ray":
+        raise ConfigError(f"--ray-address {ray_address}: needs --backend ray")
+    if backend == "ray":  # before any baseline is prepared: say at once that Ray is missing
+        from dedp_sumo.replay.ray_backend import import_ray, probe_address
+
+        import_ray()
+        if ray_address:
+            probe_address(ray_address)
     report_dir = Path(report_dir)
     work = report_dir / "work"
     info = load_run(Path(run_dir))
@@ -167,10 +184,12 @@ def validate(
     for p in plans:
         if sorted(s.seed for s in specs if s.plan.policy == p.policy) != seeds:
             raise AssertionError(f"policy {p.policy} is not replayed on the seeds {seeds}")
-    n_workers = workers if workers is not None else max(1, min(len(specs), os.cpu_count() or 1))
+    # on a cluster Ray schedules the runs over its CPUs; elsewhere one run per local CPU
+    n_workers = workers if workers is not None else \
+        (len(specs) if ray_address else max(1, min(len(specs), os.cpu_count() or 1)))
     if n_workers < 1:
         raise ConfigError(f"--workers {n_workers}: give at least one worker")
-    results = run_all(specs, n_workers, backend=backend, progress=progress)
+    results = run_all(specs, n_workers, backend=backend, progress=progress, address=ray_address)
     failed += [{"policy": r.policy, "seed": r.seed, "reason": r.reason} for r in results if not r.ok]
 
     notes = {p.policy: p.notes for p in plans}
@@ -265,7 +284,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--closed-loop", action="store_true", help="also query the policy through libsumo (dedp_closed_loop)")
     p.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT_S, help="seconds before a SUMO run counts as hung")
     p.add_argument("--end", type=float, default=None, help="simulate only until this time (s), for quick checks")
-    p.add_argument("--backend", default="local", help="where the runs execute (default: local processes)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local",
+                   help="where the runs execute: local processes (default) or Ray tasks (pip install 'dedp-sumo[ray]')")
+    p.add_argument("--ray-address", default=None, metavar="ADDRESS",
+                   help="with --backend ray: an existing cluster (ray://HEAD:10001, HEAD:6379 or auto); default: a local Ray "
+                        "with --workers CPUs")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("-o", "--output", type=Path, required=True, help="REPORT_DIR")
     p.set_defaults(run=_run)
@@ -275,7 +298,7 @@ def _run(args) -> int:
     baselines = None if args.baselines is None else tuple(b.strip() for b in args.baselines.split(",") if b.strip())
     res = validate(args.run_dir, args.output, runs=args.runs, seed=args.seed, baselines=baselines, workers=args.workers,
                    closed_loop=args.closed_loop, timeout_s=args.timeout, end_s=args.end, backend=args.backend,
-                   progress=not args.no_progress)
+                   ray_address=args.ray_address, progress=not args.no_progress)
     rows = []
     for name, p in res.report["policies"].items():
         d = p.get("delay_s")

@@ -30,7 +30,7 @@ import heapq
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterator
+from typing import Iterable, Iterator
 from xml.etree.ElementTree import Element
 
 from dedp_sumo.errors import ConfigError, DemandError, InputError, NetworkImportError, XMLFormatError
@@ -39,6 +39,8 @@ from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, bui
 from dedp_sumo.model.core import VEHICLE_SPACE_M, ActivityParams, Location, Model, Scoring, TimeGrid
 
 DAY_S = 24 * 3600.0
+#: free-flow paths remembered per (start link, end link) for legs without a route
+_ROUTE_CACHE = 100_000
 
 
 # --------------------------------------------------------------------------- times
@@ -203,7 +205,7 @@ def read_network(path: Path) -> MatsimNetwork:
                     capperiod = cp
                 if el.get("effectivecellsize"):
                     cell = _float(el, "effectivecellsize", where)
-                    if cell <= 0:
+                    if not (cell > 0 and math.isfinite(cell)):
                         raise NetworkImportError(f"{where}: effectivecellsize must be positive; fix the network")
             continue
         if tag == "node" and depth == 2:
@@ -242,6 +244,9 @@ def read_network(path: Path) -> MatsimNetwork:
         for attr, v in (("length", l.length_m), ("capacity", l.capacity), ("freespeed", l.freespeed_mps), ("permlanes", l.permlanes)):
             if not (v > 0) or math.isinf(v):
                 raise NetworkImportError(f"{path} <link id='{l.id}'>: {attr}={v:g}; it must be a positive number (fix the network)")
+        if not (math.isfinite(l.capacity / capperiod) and math.isfinite(l.length_m * l.permlanes / cell)):
+            raise NetworkImportError(f"{path} <link id='{l.id}'>: capacity per second or storage overflows "
+                                     f"(capacity={l.capacity:g}, length={l.length_m:g}, permlanes={l.permlanes:g}); fix the network")
     net = MatsimNetwork(path, name, nodes, links, car, capperiod, cell)
     net.index()
     return net
@@ -386,7 +391,7 @@ def _person_plan(path: Path, person: Element, net: MatsimNetwork, version: int, 
         start, end = acts[i].link, acts[i + 1].link
         route = _leg_route(lg, start, end, net, version, where, cache)
         dep = _time_attr(lg, "dep_time", DemandError, f"{where} <leg>")
-        legs.append(RawLeg("car", dep, tuple(route)))
+        legs.append(RawLeg("car", dep, route if isinstance(route, tuple) else tuple(route)))
     acts, legs = _merge(acts, legs, st)
     if len(acts) < 2:
         st.skipped_no_trip += 1
@@ -402,7 +407,7 @@ def _check_link_id(link: str, net: MatsimNetwork, where: str, what: str) -> None
         raise DemandError(f"{where}: {what} '{link}' is not in the network {net.path.name}; use a link id from the network")
 
 
-def _leg_route(lg: Element, start: str, end: str, net: MatsimNetwork, version: int, where: str, cache) -> list[str]:
+def _leg_route(lg: Element, start: str, end: str, net: MatsimNetwork, version: int, where: str, cache) -> list[str] | tuple[str, ...]:
     r = next((c for c in lg if c.tag == "route"), None)
     text = (r.text or "").split() if r is not None else []
     rtype = (r.get("type") or "").lower() if r is not None else ""
@@ -451,18 +456,21 @@ def _node_route(nodes: list[str], start: str, end: str, net: MatsimNetwork, w: s
     return out
 
 
-def _implicit_route(start: str, end: str, net: MatsimNetwork, where: str, cache) -> list[str]:
+def _implicit_route(start: str, end: str, net: MatsimNetwork, where: str, cache) -> tuple[str, ...]:
     if start == end:
-        return []
+        return ()
     if net.car_links[start].to_node == net.car_links[end].from_node:
-        return [end]
+        return (end,)
     key = (start, end)
     if key not in cache:
-        cache[key] = net.shortest_path(start, end)
+        if len(cache) >= _ROUTE_CACHE:
+            cache.clear()  # bounded: a city's worth of distinct OD pairs must not pile up
+        p = net.shortest_path(start, end)
+        cache[key] = None if p is None else tuple(p)
     path = cache[key]
     if path is None:
         raise DemandError(f"{where}: no path in the network from link '{start}' to link '{end}' (disconnected origin and destination); connect the network or fix the plan")
-    return list(path)
+    return path  # shared by every leg between the same links
 
 
 def _merge(acts: list[RawActivity], legs: list[RawLeg], st: PlanStats) -> tuple[list[RawActivity], list[RawLeg]]:
@@ -537,9 +545,12 @@ def read_config(path: Path) -> MatsimConfig:
         if v is None or v.strip() == "":
             return default
         try:
-            return float(v)
+            x = float(v)
         except ValueError:
-            raise InputError(f"{path} <{where}> <param name='{key}'>: '{v}' is not a number; fix the config") from None
+            x = math.nan
+        if not math.isfinite(x):
+            raise InputError(f"{path} <{where}> <param name='{key}'>: '{v}' is not a finite number; fix the config")
+        return x
 
     def tm(d: dict, key: str, where: str) -> float | None:
         try:
@@ -615,7 +626,7 @@ def read_config(path: Path) -> MatsimConfig:
 def find_config(network: Path) -> Path | None:
     """A MATSim ``config.xml`` lying next to the network file, if any."""
     p = Path(network).parent / "config.xml"
-    if not p.is_file():
+    if not safexml.is_file(p):
         return None
     try:
         return p if safexml.root_tag(p) == "config" else None
@@ -653,7 +664,8 @@ def import_matsim(
         raise ConfigError(f"--begin {begin:g} / --end {end:g}: the end must come after the begin")
     steps = math.ceil((end - begin) / step_s - 1e-9)
     links, moves = network_locations(net, sample_factor)
-    raw_plans: list[RawPlan] = list(read_plans(Path(plans), net)) if plans is not None else []
+    # a generator: the model is built while the plans stream in, person by person
+    raw_plans: Iterable[RawPlan] = read_plans(Path(plans), net) if plans is not None else ()
     files = [str(network)] + ([str(plans)] if plans is not None else []) + ([str(cfg_path)] if cfg_path is not None else [])
     return build_model(
         name=net.name or network.parent.name or network.stem,

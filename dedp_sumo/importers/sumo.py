@@ -2,9 +2,13 @@
 
 What is read, and the approximations made (all deterministic):
 
-* **Files.**  Every file is first streamed through :mod:`dedp_sumo.importers.safexml`
-  (no entity expansion, no external references, no DTD fetching).  Only a network
-  that passed that check is handed to ``sumolib`` (which uses ``xml.sax``).  A
+* **Files.**  Every file is streamed once through :mod:`dedp_sumo.importers.safexml`
+  (no entity expansion, no external references, no DTD fetching), one top-level
+  element at a time, which is dropped once read: memory holds what the model needs
+  (a few numbers per edge and connection, one compact record per vehicle), never
+  the XML tree; a 100 MB net or a million trips import in bounded memory (see
+  ``tools/bench_large_import.py``).  Lane permissions, lengths and connections are
+  read as sumolib reads them (an edge's length is its first lane's).  A
   ``.sumocfg`` is read for ``net-file``, ``route-files``, ``additional-files``,
   ``begin`` and ``end``; paths are relative to the ``.sumocfg``'s folder.  Route
   files given to :func:`import_sumo` replace the ``.sumocfg``'s ``route-files``,
@@ -25,7 +29,10 @@ What is read, and the approximations made (all deterministic):
   ``--tls.all-off`` are not interpreted).  Every tls that the net's connections
   reference must have a program, and every program must belong to a tls of the
   net.  Rail signals and rail crossings (which SUMO builds itself, without a
-  ``tlLogic``) are not signals of the model.
+  ``tlLogic``) are not signals of the model.  A phase's ``minDur``/``maxDur``
+  bound how far the optimizer may retime it; where a (static) program gives none,
+  the minimum green is 5 s (netconvert's ``--tls.min-dur``) and the cycle bounds
+  the maximum.
 * **Demand** (route files and any vehicles/routes in additional files): ``vehicle``
   (embedded ``route``, ``route="id"`` or a ``routeDistribution``: its most probable
   route is used), ``trip`` (``from``/``to``/``via``, or defined by ``stop``\\ s),
@@ -45,25 +52,31 @@ What is read, and the approximations made (all deterministic):
 from __future__ import annotations
 
 import heapq
+import dataclasses
 import math
 import re
+from array import array
 from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterator, Sequence
 from xml.etree.ElementTree import Element
 
-from dedp_sumo.errors import ConfigError, DemandError, InputError, NetworkImportError, SignalProgramError, XMLFormatError
-from dedp_sumo.importers.safexml import iter_elements
+from dedp_sumo.errors import ConfigError, DemandError, InputError, NetworkImportError, SignalProgramError
+from dedp_sumo.importers.safexml import is_file, iter_elements
 from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model
 from dedp_sumo.model.core import VEHICLE_SPACE_M, Location, Model, Scoring, SignalPhase, SignalPlan, TimeGrid
 
 #: saturation flow per car lane when an edge has no ``capacity`` param (veh/s)
 LANE_SATURATION_VPS = 1800.0 / 3600.0
+#: minimum green of a phase whose program gives no minDur (netconvert's --tls.min-dur)
+DEFAULT_MIN_GREEN_S = 5.0
 #: when neither the caller nor the .sumocfg gives an end: last departure + this
 DEFAULT_TAIL_S = 3600.0
 #: refuse flows that expand to more vehicles than this (a typo'd end or period)
 MAX_FLOW_VEHICLES = 1_000_000
+#: ... and all flows of a scenario together (duplicated flows, say)
+MAX_FLOW_VEHICLES_TOTAL = 5_000_000
 #: SUMO's default end of a flow without ``end`` (24 h)
 FLOW_DEFAULT_END_S = 86400.0
 
@@ -86,11 +99,13 @@ def parse_time(value: str, context: str) -> float:
         if ":" in s:
             parts = [float(x) for x in s.split(":")]
             if len(parts) == 3:
-                return parts[0] * 3600 + parts[1] * 60 + parts[2]
-            if len(parts) == 4:
-                return parts[0] * 86400 + parts[1] * 3600 + parts[2] * 60 + parts[3]
-            raise ValueError(s)
-        t = float(s)
+                t = parts[0] * 3600 + parts[1] * 60 + parts[2]
+            elif len(parts) == 4:
+                t = parts[0] * 86400 + parts[1] * 3600 + parts[2] * 60 + parts[3]
+            else:
+                raise ValueError(s)
+        else:
+            t = float(s)
     except ValueError:
         raise InputError(f"{context}: '{value}' is not a time (seconds or HH:MM:SS); fix the value") from None
     if not math.isfinite(t):
@@ -178,7 +193,7 @@ def read_sumocfg(cfg: Path) -> Scenario:
     def resolve(opt: str, value: str) -> Path:
         p = Path(value)
         p = p if p.is_absolute() else base / p
-        if not p.is_file():
+        if not is_file(p):
             raise InputError(f"{cfg} <{elements[opt]}>: file '{value}' ({p}) not found; fix the path in the .sumocfg")
         return p
 
@@ -198,12 +213,11 @@ def read_sumocfg(cfg: Path) -> Scenario:
 
 @dataclass
 class _RawTls:
-    """What the safe pass over the net found, for the parts sumolib does not give."""
+    """Traffic-light facts of the net (and later the additional files)."""
 
     links: dict[str, dict[int, tuple[str, str, int, int]]] = field(default_factory=lambda: defaultdict(dict))
     programs: dict[str, list[tuple[Path, Element]]] = field(default_factory=lambda: defaultdict(list))
     order: list[str] = field(default_factory=list)
-    capacity: dict[str, str] = field(default_factory=dict)
     #: junctions that SUMO drives itself (rail signals, rail crossings): no tlLogic
     rail: set[str] = field(default_factory=set)
 
@@ -214,69 +228,160 @@ class _RawTls:
         self.programs[tid].append((file, el))
 
 
-def _scan_net(net: Path, tls: _RawTls) -> str:
-    """Safe pass over the whole net: tls links (also pedestrian crossings), tlLogics,
-    ``capacity`` params.  Returns the root tag."""
+@dataclass
+class _NetEdge:
+    """What the model needs of one normal edge (function="")."""
+
+    id: str
+    from_node: str
+    to_node: str
+    #: the first lane's length: what SUMO (and sumolib) report as the edge's length
+    length_m: float
+    #: positions (in file order) of the lanes that allow passenger cars
+    car_lanes: frozenset[int]
+    lane_count: int
+    car_speed_mps: float
+    capacity: str | None  # the edge's <param key="capacity">, as written
+
+
+#: (from edge, to edge, from lane, to lane, tls id, link index, the connection allows cars)
+_Conn = tuple[str, str, int, int, str, int, bool]
+
+
+@dataclass
+class _SumoNet:
+    edges: dict[str, _NetEdge]  # normal edges in file order
+    #: per from-edge, per to-edge (in order of first appearance), its connections
+    outgoing: dict[str, dict[str, list[_Conn]]]
+
+
+def _allows_car(allow: str | None, disallow: str | None) -> bool:
+    """SUMO permissions: ``disallow`` wins over ``allow`` (as sumolib reads them);
+    "all" means every vehicle class."""
+    if disallow is not None:
+        classes = disallow.split()
+        return "passenger" not in classes and "all" not in classes
+    if allow is not None:
+        classes = allow.split()
+        return "passenger" in classes or "all" in classes
+    return True
+
+
+def _int_attr(el: Element, attr: str, default: str, ctx: str) -> int:
+    v = el.get(attr, default)
+    try:
+        return int(v)
+    except ValueError:
+        raise NetworkImportError(f"{ctx}: {attr}='{v}' is not an integer; rebuild the net with netconvert") from None
+
+
+def _float_attr(el: Element, attr: str, ctx: str) -> float:
+    v = el.get(attr)
+    if v is None:
+        raise NetworkImportError(f"{ctx}: the lane has no {attr}; rebuild the net with netconvert")
+    try:
+        return float(v)
+    except ValueError:
+        raise NetworkImportError(f"{ctx}: {attr}='{v}' is not a number; rebuild the net with netconvert") from None
+
+
+def _read_net(net: Path, tls: _RawTls) -> _SumoNet:
+    """One streaming pass over the net: normal edges with their lanes, connections,
+    traffic-light links (also pedestrian crossings), tlLogics, ``capacity`` params.
+
+    Each top-level element is dropped as soon as it is read, so memory holds the
+    few numbers per edge and connection that the model needs, not the XML."""
     root = ""
+    edges: dict[str, _NetEdge] = {}
+    special: set[str] = set()  # crossings, walking areas, macro connectors
+    conns: list[_Conn] = []
     for root, el in _top_level(net):
         tag = el.tag
-        if tag == "connection":
-            tl = el.get("tl")
+        if tag == "edge":
+            eid = el.get("id")
+            function = el.get("function", "")
+            if not eid:
+                raise NetworkImportError(f"{net} <edge>: an edge without id; rebuild the net with netconvert")
+            if function in ("crossing", "walkingarea", "connector"):
+                special.add(eid)
+            if function not in ("", "normal"):
+                continue
+            if eid in edges:
+                raise NetworkImportError(f"{net} <edge id='{eid}'>: duplicate edge id; rebuild the net with netconvert")
+            first_length = math.nan
+            car: list[int] = []
+            speed = -math.inf
+            pos = 0
+            capacity = None
+            for child in el:
+                if child.tag == "param" and child.get("key") == "capacity":
+                    capacity = child.get("value", "")
+                if child.tag != "lane":
+                    continue
+                ctx = f"{net} <edge id='{eid}'> <lane id='{child.get('id', '')}'>"
+                length = _float_attr(child, "length", ctx)
+                lane_speed = _float_attr(child, "speed", ctx)
+                if pos == 0:
+                    first_length = length
+                if _allows_car(child.get("allow"), child.get("disallow")):
+                    car.append(pos)
+                    speed = max(speed, lane_speed) if not math.isnan(lane_speed) else math.nan
+                pos += 1
+            edges[eid] = _NetEdge(eid, el.get("from", ""), el.get("to", ""), first_length, frozenset(car), pos, speed, capacity)
+        elif tag == "connection":
+            fr, to = el.get("from", ""), el.get("to", "")
+            # the edges' own id strings: a city net has a few hundred thousand connections
+            fr, to = (edges[fr].id if fr in edges else fr), (edges[to].id if to in edges else to)
+            ctx = f"{net} <connection from='{fr}' to='{to}'>"
+            tl = el.get("tl") or ""
+            from_lane = _int_attr(el, "fromLane", "-1", ctx)
+            to_lane = _int_attr(el, "toLane", "-1", ctx)
+            index = -1
             if tl:
-                try:
-                    link = (el.get("from", ""), el.get("to", ""), int(el.get("fromLane", "-1")), int(el.get("toLane", "-1")))
-                    for attr in ("linkIndex", "linkIndex2"):
-                        if el.get(attr) not in (None, "", "-1"):
-                            tls.links[tl][int(el.get(attr, ""))] = link
-                except ValueError:
-                    raise NetworkImportError(
-                        f"{net} <connection from='{el.get('from')}' to='{el.get('to')}'>: lane or link index is not an integer; "
-                        f"rebuild the net with netconvert"
-                    ) from None
-        elif tag == "edge":
-            for p in el.iter("param"):
-                if p.get("key") == "capacity":
-                    tls.capacity[el.get("id", "")] = p.get("value", "")
+                index = _int_attr(el, "linkIndex", "-1", ctx)
+                link = (fr, to, from_lane, to_lane)
+                for attr in ("linkIndex", "linkIndex2"):
+                    i = _int_attr(el, attr, "-1", ctx)
+                    if i >= 0:
+                        tls.links[tl][i] = link
+            if fr.startswith(":"):
+                continue  # internal lanes: not modelled
+            conns.append((fr, to, from_lane, to_lane, tl, index, _allows_car(el.get("allow"), el.get("disallow"))))
         elif tag == "tlLogic":
             tls.add_program(net, el)
         elif tag == "junction" and el.get("type") in ("rail_signal", "rail_crossing"):
             tls.rail.add(el.get("id", ""))
     if root != "net":
         raise InputError(f"{net} <{root}>: not a SUMO network (<net>); pass a .net.xml written by netconvert/netgenerate")
-    return root
+    outgoing: dict[str, dict[str, list[_Conn]]] = {}
+    for c in conns:
+        fr, to, from_lane, to_lane = c[:4]
+        ctx = f"{net} <connection from='{fr}' to='{to}'>"
+        if fr in special or to in special:
+            continue  # pedestrian crossings and macro connectors carry no car
+        for end, eid, lane in (("from", fr, from_lane), ("to", to, to_lane)):
+            e = edges.get(eid)
+            if e is None:
+                raise NetworkImportError(f"{ctx}: {end} edge '{eid}' is not a normal edge of the net; rebuild the net with netconvert")
+            if not 0 <= lane < e.lane_count:
+                raise NetworkImportError(f"{ctx}: edge '{eid}' has no lane {lane} ({e.lane_count} lanes); rebuild the net with netconvert")
+        outgoing.setdefault(fr, {}).setdefault(to, []).append(c)
+    return _SumoNet(edges, outgoing)
 
 
-def _read_sumolib_net(net: Path):
-    """sumolib's view of a net that already passed the safe XML check."""
-    import xml.sax
-
-    import sumolib
-
-    try:
-        return sumolib.net.readNet(str(net), withPrograms=True, withConnections=True)
-    except xml.sax.SAXException as e:
-        raise XMLFormatError(f"{net}: sumolib cannot parse the XML ({e}); fix or regenerate the file") from None
-    except (KeyError, ValueError, IndexError, AttributeError, TypeError) as e:  # well-formed XML, broken structure
-        raise NetworkImportError(f"{net}: sumolib cannot read the network ({type(e).__name__}: {e}); rebuild it with netconvert") from None
-
-
-def _links(net_path: Path, net, tls: _RawTls, sample_factor: float) -> tuple[list[Location], dict[str, float]]:
+def _links(net_path: Path, net: _SumoNet, sample_factor: float) -> tuple[list[Location], dict[str, float]]:
     links: list[Location] = []
-    for e in net.getEdges():
-        if e.getFunction() not in ("", "normal"):
+    for e in net.edges.values():
+        if not e.car_lanes:
             continue
-        car_lanes = [l for l in e.getLanes() if l.allows("passenger")]
-        if not car_lanes:
-            continue
-        eid = e.getID()
+        eid = e.id
         ctx = f"{net_path} <edge id='{eid}'>"
-        speed = max(l.getSpeed() for l in car_lanes)
-        length = e.getLength()
+        speed, length, n = e.car_speed_mps, e.length_m, len(e.car_lanes)
         if not (speed > 0 and math.isfinite(speed)):
             raise NetworkImportError(f"{ctx}: speed is {speed}; lane speeds must be positive (fix the network)")
         if not (length > 0 and math.isfinite(length)):
             raise NetworkImportError(f"{ctx}: length is {length}; lane lengths must be positive (fix the network)")
-        cap = tls.capacity.get(eid)
+        cap = e.capacity
         if cap is not None:
             try:
                 cap_vps = float(cap) / 3600.0
@@ -285,12 +390,12 @@ def _links(net_path: Path, net, tls: _RawTls, sample_factor: float) -> tuple[lis
             if not (cap_vps > 0 and math.isfinite(cap_vps)):
                 raise NetworkImportError(f"{ctx} <param key='capacity'>: '{cap}' is not a positive capacity in veh/h; fix the param")
         else:
-            cap_vps = LANE_SATURATION_VPS * len(car_lanes)
+            cap_vps = LANE_SATURATION_VPS * n
         links.append(Location(
-            id=link_id(eid), kind="link", source_id=eid, length_m=length, lanes=float(len(car_lanes)),
+            id=link_id(eid), kind="link", source_id=eid, length_m=length, lanes=float(n),
             freespeed_mps=speed, flow_capacity_vps=cap_vps * sample_factor,
-            storage_veh=length * len(car_lanes) / VEHICLE_SPACE_M * sample_factor,
-            from_node=e.getFromNode().getID(), to_node=e.getToNode().getID(),
+            storage_veh=length * n / VEHICLE_SPACE_M * sample_factor,
+            from_node=e.from_node, to_node=e.to_node,
         ))
     if not links:
         raise NetworkImportError(f"{net_path}: no edge allows passenger cars; pass a road network")
@@ -326,12 +431,17 @@ def _signals(net_path: Path, tls: _RawTls) -> tuple[list[SignalPlan], dict[str, 
             state = ph.get("state", "")
             try:
                 dur = float(ph.get("duration", ""))
-                mind = float(ph.get("minDur", dur))
-                maxd = float(ph.get("maxDur", dur))
+                # a static program states no retiming bounds: keep SUMO's own minimum
+                # green (netconvert's tls.min-dur) and let the cycle bound the maximum
+                mind = float(ph.get("minDur", min(dur, DEFAULT_MIN_GREEN_S)))
+                maxd = float(ph.get("maxDur", math.inf))
             except ValueError:
                 raise SignalProgramError(f"{ctx}: a phase has no numeric duration; fix the program") from None
             if not (dur >= 0 and math.isfinite(dur)):
                 raise SignalProgramError(f"{ctx}: phase duration {dur} must be a non-negative number; fix the program")
+            if not (0 <= mind <= maxd and math.isfinite(mind)):  # maxDur may be inf: no bound
+                raise SignalProgramError(f"{ctx} <phase>: minDur {mind} and maxDur {maxd} must be seconds with "
+                                         f"0 <= minDur <= maxDur; fix the program")
             if len(state) < nlinks:
                 raise SignalProgramError(
                     f"{ctx}: phase state '{state}' has {len(state)} signals but the net's connections use {nlinks} link indices; "
@@ -342,6 +452,8 @@ def _signals(net_path: Path, tls: _RawTls) -> tuple[list[SignalPlan], dict[str, 
             raise SignalProgramError(f"{ctx}: the program has no phases; add <phase> elements")
         if sum(p.duration_s for p in phases) <= 0:
             raise SignalProgramError(f"{ctx}: the cycle time is 0 s; give the phases durations")
+        cycle = sum(p.duration_s for p in phases)
+        phases = [dataclasses.replace(p, max_dur_s=cycle) if math.isinf(p.max_dur_s) else p for p in phases]
         links = tuple(tls.links[tid].get(i, ("", "", -1, -1)) for i in range(nlinks))
         try:
             offset = parse_time(el.get("offset", "0"), ctx)
@@ -353,27 +465,28 @@ def _signals(net_path: Path, tls: _RawTls) -> tuple[list[SignalPlan], dict[str, 
     return plans, index
 
 
-def _movements(net, kept: set[str], signals: list[SignalPlan], sig_index: dict[str, int]) -> list[RawMovement]:
+def _movements(net: _SumoNet, kept: set[str], signals: list[SignalPlan], sig_index: dict[str, int]) -> list[RawMovement]:
+    """One movement per (from edge, to edge) with a car connection between car lanes,
+    in the net's edge order and, per edge, the order of its first connection."""
     out = []
-    for e in net.getEdges():
-        fe = e.getID()
+    for fe, e in net.edges.items():
         if fe not in kept:
             continue
-        for to_edge, conns in e.getOutgoing().items():
-            te = to_edge.getID()
+        for te, conns in net.outgoing.get(fe, {}).items():
             if te not in kept:
                 continue
-            usable = [c for c in conns if c.allows("passenger") and c.getFromLane().allows("passenger") and c.getToLane().allows("passenger")]
+            to_lanes = net.edges[te].car_lanes
+            usable = [c for c in conns if c[6] and c[2] in e.car_lanes and c[3] in to_lanes]
             if not usable:
                 continue
-            usable.sort(key=lambda c: (c.getFromLane().getIndex(), c.getToLane().getIndex()))
+            usable.sort(key=lambda c: (c[2], c[3]))
             c0 = usable[0]
-            via = f"{fe}_{c0.getFromLane().getIndex()}>{te}_{c0.getToLane().getIndex()}"
+            via = f"{fe}_{c0[2]}>{te}_{c0[3]}"
             sig, phases = -1, ()
-            tl = next((c.getTLSID() for c in usable if c.getTLSID()), "")
+            tl = next((c[4] for c in usable if c[4]), "")
             if tl and tl in sig_index:
                 sig = sig_index[tl]
-                idx = {c.getTLLinkIndex() for c in usable if c.getTLSID() == tl and c.getTLLinkIndex() >= 0}
+                idx = {c[5] for c in usable if c[4] == tl and c[5] >= 0}
                 phases = tuple(k for k, p in enumerate(signals[sig].phases) if any(p.state[i] in "Gg" for i in idx if i < len(p.state)))
             out.append(RawMovement(fe, te, signal=sig, phases=phases, via=via))
     return out
@@ -402,12 +515,13 @@ class Router:
         #: successors with the cost of entering them (the origin's own time is constant)
         self._adj = [[(v, self.cost[v]) for v in vs] for vs in self.succ]
 
-    def paths(self, origin: int, targets: set[int]) -> dict[int, list[int]]:
-        """Shortest path (edge indices, both ends included) to every reachable target."""
+    def tree(self, origin: int, targets: set[int]) -> tuple[array, bytearray]:
+        """Dijkstra from ``origin`` until every target is settled: the predecessor
+        array (-1: none) and the settled flags, 5 bytes per edge."""
         n = len(self.ids)
         adj = self._adj
         dist = [math.inf] * n
-        pred = [-1] * n
+        pred = array("i", [-1]) * n
         done = bytearray(n)
         dist[origin] = 0.0
         left = len(targets - {origin})
@@ -426,24 +540,39 @@ class Router:
                     dist[v] = nd
                     pred[v] = u
                     push(heap, (nd, v))
+        return pred, done
+
+    def path(self, tree: tuple[array, bytearray], origin: int, target: int) -> tuple[str, ...] | None:
+        """The edge ids from ``origin`` to ``target`` (both included) in ``tree``."""
+        if target == origin:
+            return (self.ids[origin],)
+        pred, done = tree
+        if not done[target]:
+            return None
+        p = [target]
+        while p[-1] != origin:
+            p.append(pred[p[-1]])
+        ids = self.ids
+        return tuple(ids[i] for i in reversed(p))
+
+    def paths(self, origin: int, targets: set[int]) -> dict[int, list[int]]:
+        """Shortest path (edge indices, both ends included) to every reachable target."""
+        tree = self.tree(origin, targets)
         out = {}
         for t in targets:
-            if t == origin:
-                out[t] = [origin]
-            elif done[t]:
-                path = [t]
-                while path[-1] != origin:
-                    path.append(pred[path[-1]])
-                path.reverse()
-                out[t] = path
+            p = self.path(tree, origin, t)
+            if p is not None:
+                out[t] = [self.index[e] for e in p]
         return out
 
 
 # --------------------------------------------------------------------------- demand
 
-@dataclass
+@dataclass(slots=True)
 class _Pending:
-    """One vehicle/person before routing: an explicit route or OD segments."""
+    """One vehicle/person before routing: an explicit route or the points (origin,
+    intermediate destinations, destination) to route between.  Kept small: a
+    million of them wait for routing (edge ids and types are shared strings)."""
 
     id: str
     file: Path
@@ -451,7 +580,7 @@ class _Pending:
     depart: float
     vtype: str
     route: tuple[str, ...] | None = None
-    segments: tuple[tuple[str, str], ...] = ()
+    points: tuple[str, ...] = ()
 
 
 class _DemandReader:
@@ -466,6 +595,9 @@ class _DemandReader:
         self.stops: dict[str, str] = {}  # stopping place id -> edge id
         self.pending: list[_Pending] = []
         self.skipped = 0
+        self.flow_vehicles = 0  # departures expanded from flows so far
+        #: one string object per edge id / type name, shared by all vehicles
+        self._names: dict[str, str] = {e: e for e in all_edges}
 
     # -- element dispatch ------------------------------------------------------
     def read(self, path: Path, on_tls=None) -> None:
@@ -585,7 +717,7 @@ class _DemandReader:
         if number is not None:
             try:
                 n_max = int(float(number))
-            except ValueError:
+            except (ValueError, OverflowError):  # "nan", "inf"
                 raise DemandError(f"{ctx}: number='{number}' is not an integer; fix the flow") from None
             if n_max < 0:
                 raise DemandError(f"{ctx}: number='{number}' must not be negative; fix the flow")
@@ -605,20 +737,25 @@ class _DemandReader:
             raise DemandError(f"{ctx}: a flow needs period, vehsPerHour, probability or number; add one")
         if self.end is not None:
             end = min(end, self.end)
-        count = max(0.0, math.ceil((end - begin) / period)) if math.isfinite(end) else math.inf
+        count: float = math.inf
+        if math.isfinite(end):
+            raw = (end - begin) / period  # inf for a period of 1e-320 or an end of 1e308
+            count = 0 if raw <= 0 else (math.ceil(raw) if raw <= MAX_FLOW_VEHICLES else math.inf)
         if n_max is not None:
             count = min(count, n_max)
         if count > MAX_FLOW_VEHICLES:
             raise DemandError(f"{ctx}: the flow expands to {count:.3g} vehicles (more than {MAX_FLOW_VEHICLES:,}); "
                               f"give the scenario an end (--end) or the flow a shorter end")
-        i = 0
-        while True:
+        for i in range(int(count)):
             t = begin + i * period
-            if t >= end or (n_max is not None and i >= n_max):
+            if t >= end:
                 break
             if self._in_window(t):
+                self.flow_vehicles += 1
+                if self.flow_vehicles > MAX_FLOW_VEHICLES_TOTAL:
+                    raise DemandError(f"{ctx}: the flows expand to more than {MAX_FLOW_VEHICLES_TOTAL:,} vehicles in all; "
+                                      f"give the scenario an end (--end) or the flows shorter ends")
                 yield f"{fid}.{i}", t
-            i += 1
 
     # -- vehicles --------------------------------------------------------------
     def _stop_edge(self, stop: Element, ctx: str) -> str | None:
@@ -656,7 +793,7 @@ class _DemandReader:
                 elif child.tag == "routeDistribution":
                     route = self._route_distribution(path, child)
         if route is not None:
-            self.pending.append(_Pending(vid, path, tag, depart, vtype, route=route))
+            self.pending.append(_Pending(vid, path, tag, depart, self._name(vtype), route=route))
             return
         if any(el.get(a) for a in ("fromJunction", "toJunction", "fromTaz", "toTaz", "fromXY", "toXY", "fromLonLat", "toLonLat")):
             raise DemandError(f"{ctx}: junction/TAZ/coordinate origins are not supported; route the demand with duarouter first")
@@ -668,8 +805,8 @@ class _DemandReader:
             dest = mid.pop()
         if not start:
             raise DemandError(f"{ctx}: no route, from/to or stops; give the {tag} a route or from and to")
-        points = [start, *mid, dest or start]
-        self.pending.append(_Pending(vid, path, tag, depart, vtype, segments=tuple(zip(points, points[1:]))))
+        points = (start, *mid, dest or start)
+        self.pending.append(_Pending(vid, path, tag, depart, self._name(vtype), points=tuple(map(self._name, points))))
 
     def _person(self, path: Path, el: Element, pid: str, depart: float) -> None:
         tag = el.tag
@@ -699,7 +836,10 @@ class _DemandReader:
         points = [p for i, p in enumerate(car_points) if i == 0 or p != car_points[i - 1]]
         if len(points) == 1:
             points = points * 2
-        self.pending.append(_Pending(pid, path, tag, depart, "", segments=tuple(zip(points, points[1:]))))
+        self.pending.append(_Pending(pid, path, tag, depart, "", points=tuple(map(self._name, points))))
+
+    def _name(self, s: str) -> str:
+        return self._names.setdefault(s, s)
 
     # -- resolution ------------------------------------------------------------
     def _check_edge(self, p: _Pending, e: str) -> None:
@@ -709,45 +849,61 @@ class _DemandReader:
                                   f"the model holds car edges only, change the route")
             raise DemandError(f"{self._ctx(p.file, p.tag, p.id)}: unknown edge '{e}' (not in {self.net}); use edge ids from the network")
 
-    def plans(self, router: Router) -> list[RawPlan]:
+    def plans(self, router: Router) -> Iterator[RawPlan]:
+        """The routed plans, in demand order, one at a time (the model is built while
+        they are made, so no list of them exists).  Trips are routed origin by origin;
+        what is kept per origin is the paths to its destinations (a tuple shared by
+        every trip with that origin and destination) or, when those would take more
+        room, its shortest-path tree (5 bytes per edge)."""
         requests: dict[int, set[int]] = defaultdict(set)
+        index = router.index
         for p in self.pending:
             if p.route is not None:
                 for e in p.route:
                     self._check_edge(p, e)
-            for a, b in p.segments:
-                self._check_edge(p, a)
-                self._check_edge(p, b)
-                requests[router.index[a]].add(router.index[b])
-        found: dict[tuple[int, int], list[int]] = {}
+            for e in p.points:
+                self._check_edge(p, e)
+            for a, b in zip(p.points, p.points[1:]):
+                requests[index[a]].add(index[b])
+        n = len(router.ids)
+        routes: dict[int, dict[int, tuple[str, ...] | None] | tuple[array, bytearray]] = {}
         for o in sorted(requests):
-            for t, path in router.paths(o, requests[o]).items():
-                found[(o, t)] = path
-        ids = router.ids
-        out = []
-        for p in self.pending:
+            tree = router.tree(o, requests[o])
+            found: dict[int, tuple[str, ...] | None] = {}
+            size = 0
+            for t in requests[o]:
+                found[t] = path = router.path(tree, o, t)
+                size += 100 + 8 * len(path or ())
+                if size > 5 * n:
+                    routes[o] = tree
+                    break
+            else:
+                routes[o] = found
+        pending, self.pending = self.pending, []
+        for i, p in enumerate(pending):
+            pending[i] = None  # type: ignore[call-overload]  # the model holds it from here on
             if p.route is not None:
                 route = p.route
                 for a, b in zip(route, route[1:]):
-                    if (router.index[a], router.index[b]) not in router.arcs:
+                    if (index[a], index[b]) not in router.arcs:
                         raise DemandError(f"{self._ctx(p.file, p.tag, p.id)}: route goes {a} -> {b}, which {self.net} does not "
                                           f"connect for cars; fix the route")
             else:
-                r: list[int] = []
-                for a, b in p.segments:
-                    path = found.get((router.index[a], router.index[b]))
+                route = ()
+                for a, b in zip(p.points, p.points[1:]):
+                    o, t = index[a], index[b]
+                    r = routes[o]
+                    path = r.get(t) if isinstance(r, dict) else router.path(r, o, t)
                     if path is None:
                         raise DemandError(f"{self._ctx(p.file, p.tag, p.id)}: no path from edge '{a}' to edge '{b}' "
                                           f"(disconnected origin and destination); check the network's connections or the trip")
-                    r.extend(path if not r else path[1:])
-                route = tuple(ids[i] for i in r)
-            out.append(RawPlan(
+                    route = path if not route else route + path[1:]
+            yield RawPlan(
                 id=p.id,
                 activities=(RawActivity("origin", route[0], end_s=p.depart), RawActivity("destination", route[-1])),
                 legs=(RawLeg("car", p.depart, route),),
                 vtype=p.vtype,
-            ))
-        return out
+            )
 
 
 # --------------------------------------------------------------------------- entry point
@@ -765,7 +921,7 @@ def resolve_scenario(source: Path, routes: Sequence[Path] = ()) -> Scenario:
     else:
         raise InputError(f"{source} <{tag}>: not a SUMO <net> or configuration; pass a .sumocfg or .net.xml[.gz]")
     for r in sc.route_files:
-        if not Path(r).is_file():
+        if not is_file(r):
             raise InputError(f"{r}: route file not found; check the path")
     return sc
 
@@ -796,11 +952,10 @@ def import_sumo(
         raise InputError(msg + "<begin>/<end> in the .sumocfg")
 
     tls = _RawTls()
-    _scan_net(sc.net, tls)
-    net = _read_sumolib_net(sc.net)
-    links, cost = _links(sc.net, net, tls, sample_factor)
+    net = _read_net(sc.net, tls)
+    links, cost = _links(sc.net, net, sample_factor)
     kept = set(cost)
-    all_edges = {e.getID() for e in net.getEdges()}
+    all_edges = set(net.edges)
     reader = _DemandReader(kept, all_edges, sc.net, begin, end)
     for add in sc.additional_files:  # SUMO loads them after the net, before the routes
         reader.read(add, on_tls=tls.add_program)
@@ -818,9 +973,9 @@ def import_sumo(
             f"{', '.join(demand_files)}: no car vehicles, trips, flows or persons depart {window}"
             f"{f' ({reader.skipped} non-car skipped)' if reader.skipped else ''}; add demand or widen --begin/--end"
         )
-    plans = reader.plans(Router(cost, movements))
     if end is None:
-        end = max(p.legs[0].dep_s for p in plans) + DEFAULT_TAIL_S
+        end = max(p.depart for p in reader.pending) + DEFAULT_TAIL_S
+    plans = reader.plans(Router(cost, movements))
     steps = max(1, math.ceil((end - begin) / step_s - 1e-9))
     files = ([str(sc.config)] if sc.config else []) + [str(sc.net)] + [str(p) for p in sc.route_files] + [str(p) for p in sc.additional_files]
     return build_model(

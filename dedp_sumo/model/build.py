@@ -117,6 +117,8 @@ def build_model(
         return loc_index[fid]
 
     agents: list[Agent] = []
+    # a million agents share few groups and untimed activities: one object each
+    shared: dict[object, object] = {}
     # traversal counts: (location, next location) -> vehicles, from the demand's routes
     transitions: Counter[tuple[int, int]] = Counter()
     for plan in plans:
@@ -124,6 +126,7 @@ def build_model(
         if len(plan.activities) < 2 or len(plan.legs) != len(plan.activities) - 1:
             raise DemandError(f"{where}: a plan needs activities separated by legs; fix the plan")
         acts = [Activity(a.type, fac(a.type, a.link, where), a.end_s, a.dur_s) for a in plan.activities]
+        acts = [shared.setdefault(a, a) if a.end_s is None and a.dur_s is None else a for a in acts]
         legs = []
         for i, leg in enumerate(plan.legs):
             route = []
@@ -147,6 +150,7 @@ def build_model(
                     transitions[(u, v)] += 1
             legs.append(Leg(leg.mode, leg.dep_s, tuple(route)))
         group = ">".join(locations[a.facility].id for a in acts)
+        group = shared.setdefault(group, group)
         agents.append(Agent(plan.id, group, tuple(acts), tuple(legs), plan.vtype))
     if not agents and not allow_empty_demand:
         raise DemandError(f"{origin or name}: the demand is empty (no persons, vehicles, trips or flows); add demand")

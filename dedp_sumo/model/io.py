@@ -7,14 +7,16 @@ the string "inf" so the file stays standard JSON.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import gzip
+import itertools
 import json
 import math
 import os
 import typing
 import zlib
 from pathlib import Path
-from typing import Any, get_args, get_origin, get_type_hints
+from typing import Any, Iterator, get_args, get_origin, get_type_hints
 
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ModelFormatError
@@ -24,9 +26,24 @@ FORMAT = "dedp-sumo-model"
 VERSION = 1
 
 
+@functools.cache
+def _field_names(cls: type) -> tuple[str, ...]:
+    return tuple(f.name for f in dataclasses.fields(cls))
+
+
+_PLAIN = (int, str, bool, type(None))
+
+
 def to_jsonable(obj: Any) -> Any:
+    t = type(obj)  # exact-type fast paths: a million-agent model calls this ~40 million times
+    if t in _PLAIN:
+        return obj
+    if t is float:
+        return obj if not math.isinf(obj) else ("inf" if obj > 0 else "-inf")
+    if t is tuple or t is list:
+        return [to_jsonable(x) for x in obj]
     if dataclasses.is_dataclass(obj):
-        return {f.name: to_jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+        return {name: to_jsonable(getattr(obj, name)) for name in _field_names(type(obj))}
     if isinstance(obj, (list, tuple)):
         return [to_jsonable(x) for x in obj]
     if isinstance(obj, float) and math.isinf(obj):
@@ -75,6 +92,60 @@ def write_document(path: str | os.PathLike, fmt: str, version: int, payload: dic
             fh.write(text)
 
 
+def _json_chunks(obj: Any) -> Iterator[str]:
+    """The text ``json.dumps(to_jsonable(obj), separators=(",", ":"), allow_nan=False)``
+    in pieces: a dataclass field by field, a long tuple element by element, so that
+    no JSON tree or string of a whole model (a million agents) is ever held."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        sep = "{"
+        for name in _field_names(type(obj)):
+            yield sep + json.dumps(name) + ":"
+            sep = ","
+            yield from _json_chunks(getattr(obj, name))
+        yield "{}" if sep == "{" else "}"
+    elif isinstance(obj, (list, tuple)) and len(obj) > 64:
+        sep = "["
+        for x in obj:
+            yield sep
+            sep = ","
+            yield _dumps(x)
+        yield "]"
+    else:
+        yield _dumps(obj)
+
+
+def _dumps(obj: Any) -> str:
+    return json.dumps(to_jsonable(obj), separators=(",", ":"), allow_nan=False)
+
+
+def write_document_streaming(path: str | os.PathLike, fmt: str, version: int, payload: dict) -> None:
+    """:func:`write_document` for big documents: the same file, written piece by piece."""
+    p = Path(path)
+    # zlib's own gzip framing (wbits 31, mtime 0) is what gzip.compress(mtime=0) writes
+    z = zlib.compressobj(9, zlib.DEFLATED, 31) if p.suffix == ".gz" else None
+    with atomic_write(p, "wb") as fh:
+
+        def emit(text: str) -> None:
+            data = text.encode()
+            fh.write(z.compress(data) if z is not None else data)
+
+        buf: list[str] = []
+        size = 0
+        head = json.dumps({"format": fmt, "version": version}, separators=(",", ":"))[:-1]
+        for key, value in payload.items():
+            for piece in itertools.chain((head + "," + json.dumps(key) + ":",), _json_chunks(value)):
+                buf.append(piece)
+                size += len(piece)
+                if size > 1 << 20:
+                    emit("".join(buf))
+                    buf, size = [], 0
+            head = ""
+        buf.append("}")
+        emit("".join(buf))
+        if z is not None:
+            fh.write(z.flush())
+
+
 def read_document(path: str | os.PathLike, fmt: str, version: int) -> dict:
     p = Path(path)
     if not p.is_file():
@@ -96,7 +167,7 @@ def read_document(path: str | os.PathLike, fmt: str, version: int) -> dict:
 
 
 def save_model(model: core.Model, path: str | os.PathLike) -> None:
-    write_document(path, FORMAT, VERSION, {"summary": model.summary(), "model": to_jsonable(model)})
+    write_document_streaming(path, FORMAT, VERSION, {"summary": model.summary(), "model": model})
 
 
 def load_model(path: str | os.PathLike) -> core.Model:

@@ -40,7 +40,9 @@ class OptimizeConfig:
     seed: int = 0
     device: str = "cpu"
     method: str = "adam"  # "adam" | "em"
-    lr: float = 0.1
+    #: Adam step on the table logits; measured on SynthTown (to convergence): 0.1 -> 59
+    #: epochs, 274.53 per agent; 0.3 -> 37, 274.94; 0.6 -> 27, 275.00; 1.0 -> 22, 275.03
+    lr: float = 1.0
     em_relaxation: float = 2.0  # the paper used 5 (SynthTown) and 2 (Berlin)
     inference: str = "ep"  # "ep" (forward x backward reweighting) | "meanfield"
     ep_refresh: int = 10  # epochs between backward-message refreshes
@@ -89,7 +91,7 @@ class EPOptimizer:
         self.policy = TablePolicy(self.cmap) if config.policy == "table" else NNPolicy(self.cmap)
         self.params = [p for p in self.policy.parameters() if p.requires_grad]
         self.objective = Objective(config.objective, config.gamma)
-        lr = config.lr * (0.1 if config.policy == "nn" else 1.0)  # see epoch(): NN steps are global
+        lr = config.lr * (0.01 if config.policy == "nn" else 1.0)  # see epoch(): NN steps are global
         self.opt = torch.optim.Adam(self.params, lr=lr) if self.params else None
         if config.method == "em":
             if config.policy != "table":

@@ -13,9 +13,14 @@ The other runs go on.  Every run is fixed by its spec (scenario, plan, seed), so
 results do not depend on the number of workers or the order in which runs finish;
 ``run_all`` returns them in the order of ``specs``.
 
-Backends are pluggable (:data:`BACKENDS`): ``local`` is the process pool here; a
-backend is ``callable(specs, workers, progress) -> list[RunResult]`` and can reuse
-:func:`execute` (one run, synchronously, same fault handling), e.g. as a Ray task.
+Backends are pluggable (:data:`BACKENDS`): ``local`` is the process pool here, ``ray``
+(:mod:`dedp_sumo.replay.ray_backend`) runs every run as a Ray task that calls
+:func:`execute` (one run, synchronously, same fault handling).  A backend is
+``callable(specs, workers, progress, address=None) -> list[RunResult]``.
+
+A worker dies with the process that launched it
+(:func:`dedp_sumo.replay.worker.die_with_parent`): a validation or Ray worker that is
+killed leaves no SUMO behind.
 """
 from __future__ import annotations
 
@@ -28,11 +33,12 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import Callable, Mapping, Sequence
 
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.replay.plan import RunResult, RunSpec
+from dedp_sumo.replay.worker import PARENT_ENV
 
 SPEC_FILE = "spec.pkl"
 LOG_FILE = "worker.log"
@@ -54,6 +60,7 @@ def _env() -> dict[str, str]:
     # the worker must import this very package, also when it is not installed
     root = str(Path(__file__).resolve().parents[2])
     env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env[PARENT_ENV] = str(os.getpid())
     return env
 
 
@@ -65,7 +72,7 @@ class _Running:
     log: object
 
 
-def launch(spec: RunSpec) -> _Running:
+def launch(spec: RunSpec, extra_env: Mapping[str, str] | None = None) -> _Running:
     out = Path(spec.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     (out / "metrics.json").unlink(missing_ok=True)
@@ -73,7 +80,8 @@ def launch(spec: RunSpec) -> _Running:
         pickle.dump(spec, fh)
     log = open(out / LOG_FILE, "wb")
     proc = subprocess.Popen([sys.executable, "-m", "dedp_sumo.replay.worker", str(out / SPEC_FILE)], stdout=log,
-                            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True, env=_env())
+                            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
+                            env={**_env(), **(extra_env or {})})
     return _Running(spec, proc, time.monotonic(), log)
 
 
@@ -123,9 +131,10 @@ def finish(run: _Running, timed_out: bool = False) -> RunResult:
     return RunResult(spec.plan.policy, spec.seed, True, "", doc.get("metrics", {}), wall)
 
 
-def execute(spec: RunSpec) -> RunResult:
-    """One run, synchronously, with the same timeout and fault handling as the pool."""
-    r = launch(spec)
+def execute(spec: RunSpec, extra_env: Mapping[str, str] | None = None) -> RunResult:
+    """One run, synchronously, with the same timeout and fault handling as the pool
+    (``extra_env``: more environment for the worker)."""
+    r = launch(spec, extra_env)
     try:
         r.proc.wait(timeout=spec.timeout_s)
     except subprocess.TimeoutExpired:
@@ -138,8 +147,11 @@ def execute(spec: RunSpec) -> RunResult:
     return finish(r)
 
 
-def run_local(specs: Sequence[RunSpec], workers: int, progress: bool = True) -> list[RunResult]:
+def run_local(specs: Sequence[RunSpec], workers: int, progress: bool = True, address: str | None = None) -> list[RunResult]:
     from tqdm.auto import tqdm
+
+    if address:
+        raise ConfigError(f"--ray-address {address}: needs --backend ray")
 
     workers = max(1, int(workers))
     results: list[RunResult | None] = [None] * len(specs)
@@ -176,11 +188,19 @@ def run_local(specs: Sequence[RunSpec], workers: int, progress: bool = True) -> 
     return [r for r in results if r is not None]
 
 
-#: name -> callable(specs, workers, progress) -> list[RunResult] (in the order of specs)
-BACKENDS: dict[str, Callable[[Sequence[RunSpec], int, bool], list[RunResult]]] = {"local": run_local}
+def run_ray(specs: Sequence[RunSpec], workers: int, progress: bool = True, address: str | None = None) -> list[RunResult]:
+    from dedp_sumo.replay.ray_backend import run_ray as run  # imports ray, only now
+
+    return run(specs, workers, progress, address=address)
 
 
-def run_all(specs: Sequence[RunSpec], workers: int, backend: str = "local", progress: bool = True) -> list[RunResult]:
+#: name -> callable(specs, workers, progress, address=None) -> list[RunResult] (in the order of specs)
+BACKENDS: dict[str, Callable[..., list[RunResult]]] = {"local": run_local, "ray": run_ray}
+
+
+def run_all(specs: Sequence[RunSpec], workers: int, backend: str = "local", progress: bool = True,
+            address: str | None = None) -> list[RunResult]:
+    """``address``: the Ray cluster of ``backend="ray"`` (None: a local one)."""
     try:
         fn = BACKENDS[backend]
     except KeyError:
@@ -188,4 +208,4 @@ def run_all(specs: Sequence[RunSpec], workers: int, backend: str = "local", prog
     outs = [Path(s.out_dir).resolve() for s in specs]
     if len(set(outs)) != len(outs):
         raise ConfigError("run specs share an out_dir; give every run its own folder")
-    return fn(list(specs), workers, progress)
+    return fn(list(specs), workers, progress, address=address)

@@ -41,6 +41,8 @@ from dedp_sumo.errors import SimulationError
 from dedp_sumo.replay.plan import RunSpec, Scenario
 
 EXIT_SIMULATION_ERROR = 3
+#: the pid of the process that launched this worker (the pool, or a Ray worker)
+PARENT_ENV = "DEDP_WORKER_PARENT"
 #: ``--scale`` names the clones of vehicle ``v`` ``v.1``, ``v.2``, ... (SUMO's default suffix)
 SCALE_SUFFIX = "."
 #: simulated seconds between checks whether every vehicle is done
@@ -280,8 +282,29 @@ class HangAt:
             time.sleep(3600)
 
 
+def die_with_parent() -> None:
+    """Have the kernel SIGKILL this worker when its launcher dies (Linux).
+
+    A validation that is killed, or a Ray worker that is lost, would otherwise leave
+    SUMO running; and a retried Ray task reuses the run's folder, which a stale run must
+    not write into."""
+    parent = os.environ.get(PARENT_ENV)
+    if not parent or not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+        import signal
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL), 0, 0, 0)  # 1 = PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != int(parent):  # the launcher died before prctl took effect
+        os._exit(EXIT_SIMULATION_ERROR)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
+    die_with_parent()
     if len(argv) != 1:
         print("usage: python -m dedp_sumo.replay.worker SPEC.pkl", file=sys.stderr)
         return 2

@@ -1,0 +1,550 @@
+"""``dedp-sumo benchmark``: the paper's comparison (Table 1, Figs. 5-6) of EP with the
+PG, AC and GPS baselines on one model and one reward.
+
+Every method learns on the same DEDP (the model file, or a bundled scenario folder
+imported as its README says) and is scored the same way: the **value** is the Monte
+Carlo mean total reward per episode of the learned deterministic policy under the
+stochastic sampler of the DEDP (:class:`dedp_sumo.baselines.common.Evaluator`), on
+common random numbers.  During training each method is evaluated every
+``eval_every`` epochs on ``eval_runs`` runs (the curves and the epochs to converge);
+after training on ``final_runs`` fresh runs (``trpe``).  The EP forward pass's
+value of each final policy (the model's own opinion) is reported beside it.
+
+DIR receives (each written atomically):
+
+* ``table.json``: ``{"methods": {NAME: {"trpe_mean", "trpe_std", "epochs_to_converge",
+  "wall_s", "sumo_score", ...}}, "convergence": "<definition>", ...}``;
+* ``table.md``: the same table for a person to read;
+* ``curves.png``: value per epoch, mean +- sd over seeds, all methods; ``curves.csv``
+  holds the numbers;
+* ``distribution.png``: individuals at home, at work and on roads over the day under
+  each learned policy (the paper's Fig. 6);
+* ``replay/NAME/``: a RUN_DIR per method (seed 0's policy) with ``signals.add.xml``
+  / ``routes.rou.xml`` (:func:`write_replay_dir`), for ``validate`` to replay in SUMO.
+  ``sumo_score`` stays null until a ``sumo_score`` hook is passed to :func:`benchmark`.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import re
+import sys
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+import torch
+
+from dedp_sumo.atomic import atomic_write
+from dedp_sumo.errors import ConfigError, InputError
+from dedp_sumo.model.core import Model
+from dedp_sumo.model.io import load_model
+
+if TYPE_CHECKING:  # the learners (stable-baselines3, gymnasium) load only when a benchmark runs
+    from dedp_sumo.baselines.common import TrainResult
+    from dedp_sumo.env import DedpTask
+
+METHODS = ("ep", "pg", "ac", "gps")
+LABELS = {"ep": "EP (this tool)", "pg": "PG (REINFORCE)", "ac": "AC (DDPG)", "gps": "GPS (iLQR + NN)"}
+
+
+@dataclass(frozen=True)
+class BenchmarkConfig:
+    methods: tuple[str, ...] = METHODS
+    seeds: int = 5
+    epochs: int = 100
+    eval_runs: int = 16
+    eval_every: int = 5
+    final_runs: int = 200
+    controls: tuple[str, ...] | None = None  # None: every control the model has
+    ep_value: bool = True  # also report the EP forward pass's value of each final policy
+    replay: bool = True  # write replay/NAME RUN_DIRs
+
+    def validate(self) -> None:
+        bad = [m for m in self.methods if m not in METHODS]
+        if bad or not self.methods:
+            raise ConfigError(f"--methods {','.join(self.methods)}: choose from {','.join(METHODS)}")
+        if self.seeds < 1 or self.epochs < 1:
+            raise ConfigError("--seeds and --epochs must be at least 1")
+        if self.eval_runs < 2 or self.final_runs < 2:
+            raise ConfigError("--eval-runs and --final-runs must be at least 2 (a standard error needs two runs)")
+
+
+@dataclass
+class MethodRun:
+    train: TrainResult
+    final_value: float
+    final_se: float
+    ep_value: float | None
+    mean_counts: np.ndarray  # [H+1, M] model order, Monte Carlo mean of the final evaluation
+    replay_dir: Path | None = None
+    local_value: float | None = None  # GPS only: its iLQR local controller, same evaluation
+
+
+@dataclass(frozen=True)
+class BenchmarkResult:
+    out_dir: Path
+    table: dict
+    outputs: tuple[str, ...]
+
+
+# ----------------------------------------------------------------------------- scenario
+def _readme_sample_factor(folder: Path) -> float | None:
+    readme = folder / "README.md"
+    if readme.is_file():
+        m = re.search(r"--sample-factor[ =]+([0-9.]+)", readme.read_text(errors="replace"))
+        if m:
+            return float(m.group(1))
+    return None
+
+
+def _first(folder: Path, names) -> Path | None:
+    for n in names:
+        if (folder / n).is_file():
+            return folder / n
+    return None
+
+
+def resolve_scenario(scenario: Path, out_dir: Path, sample_factor: float | None = None) -> tuple[Model, Path]:
+    """A model file, or a scenario folder imported as its README says (MATSim
+    network + plans, or one .sumocfg), into ``out_dir/model.json.gz``."""
+    from dedp_sumo.commands.import_network import import_network
+
+    scenario = Path(scenario)
+    if scenario.is_file():
+        if scenario.name.endswith((".json", ".json.gz")):
+            return load_model(scenario), scenario
+        target = out_dir / "model.json.gz"
+        return import_network(scenario, target, sample_factor=sample_factor or 1.0), target
+    if not scenario.is_dir():
+        raise InputError(f"{scenario}: no such scenario folder or model file; pass e.g. networks/synthtown or a model from import-network")
+    f = sample_factor if sample_factor is not None else (_readme_sample_factor(scenario) or 1.0)
+    target = out_dir / "model.json.gz"
+    net = _first(scenario, ("network.xml", "network.xml.gz"))
+    plans = _first(scenario, ("plans.xml", "plans.xml.gz", "population.xml", "population.xml.gz"))
+    if net is not None and plans is not None:
+        return import_network(net, target, plans=plans, sample_factor=f), target
+    cfgs = sorted(scenario.glob("*.sumocfg"))
+    if len(cfgs) == 1:
+        return import_network(cfgs[0], target, sample_factor=f), target
+    raise InputError(f"{scenario}: found neither network.xml + plans.xml nor exactly one .sumocfg; pass a model file from import-network")
+
+
+# ----------------------------------------------------------------------------- methods
+class EPMethod:
+    """The EP optimizer (``dedp-sumo optimize``'s defaults) behind the Method protocol."""
+
+    name = "ep"
+
+    def __init__(self, model: Model, controls: tuple[str, ...], seed: int, config=None):
+        from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
+
+        cfg = config or OptimizeConfig()
+        self.opt = EPOptimizer(model, replace(cfg, controls=controls, seed=seed, epochs=None))
+
+    def epoch(self) -> dict:
+        return {"train_value": self.opt.epoch()}
+
+    def sampler_policy(self):
+        from dedp_sumo.simulate.sampler import BatchedTablePolicy
+
+        return BatchedTablePolicy(self.opt.policy)
+
+    def ep_policy(self):
+        return self.opt.policy
+
+
+def make_method(name: str, model: Model, task: DedpTask, seed: int):
+    if name == "ep":
+        return EPMethod(model, task.control_kinds, seed)
+    if name == "pg":
+        from dedp_sumo.baselines.pg import PG
+
+        return PG(task, seed=seed)
+    if name == "ac":
+        from dedp_sumo.baselines.ac import AC
+
+        return AC(task, seed=seed)
+    from dedp_sumo.baselines.gps import GPS
+
+    return GPS(task, seed=seed)
+
+
+# ----------------------------------------------------------------------------- replay hook
+def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run_dir: Path, *,
+                     value: float | None = None, history: list[dict] | None = None,
+                     mean_counts: np.ndarray | None = None, controls: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """A RUN_DIR for one learned policy, as ``optimize`` writes it, from its tables
+    (layout of :func:`dedp_sumo.optim.export.policy_tables`): ``signals.add.xml``,
+    ``routes.rou.xml``, ``policy.pt`` (format ``dedp-sumo-policy`` with the tables),
+    ``training.csv``, ``prediction.csv`` and ``run.json``, so that ``validate`` can
+    replay it in SUMO."""
+    from dedp_sumo.commands.optimize import _id_map
+    from dedp_sumo.optim.export import POLICY_FORMAT, POLICY_VERSION
+    from dedp_sumo.replay.sumo_outputs import assign_routes, departure_times, write_routes, write_signal_programs
+
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    if "signals" in controls and model.signals:
+        write_signal_programs(model, tables["green"], tables["signal_interval_s"], run_dir / "signals.add.xml")
+        written.append("signals.add.xml")
+    if ("departures" in controls or "routes" in controls) and model.agents:
+        curve = tables.get("planned_curve") if "departures" in controls else None
+        deps = departure_times(model, np.asarray(curve)) if curve is not None else {}
+        split, iv = np.asarray(tables["split"]), tables["route_interval_s"]
+
+        def split_at(di: int, t: float) -> dict[int, float]:
+            k = int(np.clip((t - model.time.begin_s) // iv, 0, split.shape[1] - 1))
+            return {e: float(split[e, k]) for e in model.diverges[di].events}
+
+        routes = assign_routes(model, split_at, deps)
+        write_routes(model, deps, routes, run_dir / "routes.rou.xml", _id_map(model_file, model))
+        written.append("routes.rou.xml")
+    doc = {"format": POLICY_FORMAT, "version": POLICY_VERSION, "config": {"controls": list(controls), "policy": name},
+           "model_file": model_file, "model_summary": model.summary(), "policy_kind": name, "state_dict": {},
+           "tables": {k: (torch.as_tensor(np.asarray(v)) if isinstance(v, np.ndarray) else v) for k, v in tables.items()},
+           "epochs": (history[-1]["epoch"] if history else 0), "value": value}
+    with atomic_write(run_dir / "policy.pt", "wb") as fh:
+        torch.save(doc, fh)
+    written.append("policy.pt")
+    if history:
+        with atomic_write(run_dir / "training.csv") as fh:
+            w = csv.writer(fh)
+            w.writerow(["epoch", "value", "wall_s"])
+            for h in history:
+                w.writerow([h["epoch"], repr(h["value"]), f"{h['wall_s']:.4f}"])
+        written.append("training.csv")
+    if mean_counts is not None:
+        times = model.time.begin_s + model.time.step_s * np.arange(mean_counts.shape[0])
+        with atomic_write(run_dir / "prediction.csv") as fh:
+            w = csv.writer(fh)
+            w.writerow(["time_s"] + [l.id for l in model.locations])
+            for t in range(mean_counts.shape[0]):
+                w.writerow([f"{times[t]:g}"] + [f"{x:.6g}" for x in mean_counts[t]])
+        written.append("prediction.csv")
+    with atomic_write(run_dir / "run.json") as fh:
+        json.dump({"model_file": model_file, "method": name, "value": value, "config": {"controls": list(controls)},
+                   "outputs": written + ["run.json"]}, fh, indent=2)
+    return tuple(written + ["run.json"])
+
+
+def _replay(method, name: str, model: Model, model_file: str, task: DedpTask, sample, run_dir: Path, tr: TrainResult, mean_counts) -> None:
+    from dedp_sumo.baselines.common import sampled_tables
+
+    if name == "ep":
+        from dedp_sumo.commands.optimize import write_outputs
+
+        # the learned controls as they are (no fallback): the policy whose value the table reports
+        write_outputs(method.opt, run_dir, model_file, fallback_margin_s=None)
+        return
+    tables = sampled_tables(task, method.sampler_policy(), sample)
+    write_replay_dir(model, model_file, name, tables, run_dir, value=sample.value, history=tr.history,
+                     mean_counts=mean_counts, controls=task.control_kinds)
+
+
+# ----------------------------------------------------------------------------- benchmark
+def _run_one(model: Model, model_file: str, task: DedpTask, config: BenchmarkConfig, name: str, seed: int, out_dir: Path,
+             tick: Callable[[TrainResult, int], None] | None = None) -> MethodRun:
+    """Train, evaluate and (seed 0) write the replay RUN_DIR of one method and seed."""
+    from dedp_sumo.baselines.common import Evaluator, seed_all, train
+
+    seed_all(seed)
+    method = make_method(name, model, task, seed)
+    ev = Evaluator(task, runs=config.eval_runs, seed=1000 + seed)
+    tr = train(method, config.epochs, ev, seed, config.eval_every, tick)
+    sample = ev.sample(method.sampler_policy(), runs=config.final_runs, seed=2000 + seed)
+    mean_counts = task.cm.to_model_order(sample.mean.T).T.cpu().numpy()
+    epv = ev.ep_value(method.ep_policy()) if config.ep_value else None
+    run = MethodRun(tr, sample.value, sample.value_se, epv, mean_counts)
+    if hasattr(method, "local_policy"):
+        run.local_value = ev.evaluate(method.local_policy(), runs=config.final_runs, seed=2000 + seed).value
+    if config.replay and seed == 0:
+        run.replay_dir = out_dir / "replay" / name
+        _replay(method, name, model, model_file, task, sample, run.replay_dir, tr, mean_counts)
+    return run
+
+
+def _worker(model_file: str, config: BenchmarkConfig, name: str, seed: int, out_dir: str, ticks=None) -> MethodRun:
+    from dedp_sumo.env import DedpTask
+
+    torch.set_num_threads(1)
+    model = load_model(model_file)
+    task = DedpTask(model, config.controls, action_mode="residual")
+
+    def tick(res: TrainResult, e: int) -> None:
+        if ticks is not None:
+            ticks.put((name, seed, res.history[-1]["value"] / max(task.population, 1.0)))
+
+    return _run_one(model, model_file, task, config, name, seed, Path(out_dir), tick)
+
+
+def benchmark(scenario: Path, out_dir: Path, config: BenchmarkConfig = BenchmarkConfig(), *, sample_factor: float | None = None,
+              progress: bool = True, jobs: int = 1,
+              sumo_score: Callable[[dict[str, Path]], dict[str, float]] | None = None) -> BenchmarkResult:
+    """Train every method for every seed, evaluate, and write DIR (see the module doc).
+
+    ``jobs > 1`` runs the (method, seed) pairs in that many processes; the results
+    are the same as with one (every pair is seeded on its own).  ``sumo_score``, when
+    given, receives ``{method: replay RUN_DIR}`` and returns ``{method: score}`` (the
+    SUMO validation hook); the table's ``sumo_score`` is null without it."""
+    config.validate()
+    if jobs < 1:
+        raise ConfigError("--jobs must be at least 1")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    model, model_file = resolve_scenario(scenario, out_dir, sample_factor)
+    from dedp_sumo.env import DedpTask
+
+    torch.set_num_threads(1)  # small tensors: threads only contend (see conftest / Engine)
+    task = DedpTask(model, config.controls, action_mode="residual")
+    from tqdm.auto import tqdm
+
+    if "gps" in config.methods:  # fail before hours of the other methods, not after
+        from dedp_sumo.baselines.gps import GPSConfig, check_size
+
+        check_size(task, GPSConfig())
+    pairs = [(name, seed) for name in config.methods for seed in range(config.seeds)]
+    bar = tqdm(total=len(pairs) * config.epochs, desc="benchmark", unit="epoch", disable=not progress, file=sys.stderr)
+    done: dict[tuple[str, int], MethodRun] = {}
+    try:
+        if jobs == 1:
+            for name, seed in pairs:
+                def tick(res: TrainResult, e: int, name=name, seed=seed) -> None:
+                    bar.update(1)
+                    bar.set_postfix(method=name, seed=seed, value_per_agent=f"{res.history[-1]['value'] / max(task.population, 1):.3f}")
+
+                done[(name, seed)] = _run_one(model, str(model_file), task, config, name, seed, out_dir, tick)
+        else:
+            import multiprocessing as mp
+            from concurrent.futures import ProcessPoolExecutor
+
+            import queue
+
+            ctx = mp.get_context("spawn")
+            with ctx.Manager() as manager, ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+                ticks = manager.Queue()
+                futs = {pool.submit(_worker, str(model_file), config, name, seed, str(out_dir), ticks): (name, seed) for name, seed in pairs}
+                pending = set(futs)
+                while pending:
+                    try:
+                        name, seed, v = ticks.get(timeout=0.5)
+                        bar.update(1)
+                        bar.set_postfix(method=name, seed=seed, value_per_agent=f"{v:.3f}")
+                    except queue.Empty:
+                        pass
+                    for f in [f for f in pending if f.done()]:
+                        pending.discard(f)
+                        done[futs[f]] = f.result()
+                while not ticks.empty():
+                    ticks.get()
+                    bar.update(1)
+    finally:
+        bar.close()
+    runs = {name: [done[(name, seed)] for seed in range(config.seeds)] for name in config.methods}
+    replay_dirs = {name: rs[0].replay_dir for name, rs in runs.items() if rs[0].replay_dir is not None}
+    scores = sumo_score(replay_dirs) if sumo_score is not None else {}
+    table = _table(model, str(model_file), config, task, runs, scores)
+    outputs = _write_outputs(out_dir, model, task, config, runs, table)
+    return BenchmarkResult(out_dir, table, outputs)
+
+
+def _table(model: Model, model_file: str, config: BenchmarkConfig, task: DedpTask, runs: dict[str, list[MethodRun]], scores: dict) -> dict:
+    from dedp_sumo.baselines.common import CONVERGENCE
+
+    pop = max(task.population, 1.0)
+    methods = {}
+    for name, rs in runs.items():
+        vals = np.array([r.final_value for r in rs])
+        ec = [r.train.epochs_to_converge() for r in rs]
+        std = float(vals.std(ddof=1)) if len(vals) > 1 else 0.0
+        epv = [r.ep_value for r in rs if r.ep_value is not None]
+        local = [r.local_value for r in rs if r.local_value is not None]
+        methods[name] = {
+            "label": LABELS[name],
+            "trpe_mean": float(vals.mean()),
+            "trpe_std": std,
+            "epochs_to_converge": float(np.mean(ec)),
+            "wall_s": float(np.mean([r.train.wall_s for r in rs])),
+            "sumo_score": scores.get(name),
+            "trpe_per_agent_mean": float(vals.mean() / pop),
+            "trpe_per_agent_std": std / pop,
+            "trpe_se_mean": float(np.mean([r.final_se for r in rs])),
+            "trpe_initial": float(np.mean([r.train.values[0] for r in rs])),
+            "trpe_ep_mean": float(np.mean(epv)) if epv else None,
+            **({"trpe_local_mean": float(np.mean(local)), "trpe_local_std": float(np.std(local, ddof=1)) if len(local) > 1 else 0.0}
+               if local else {}),
+            "per_seed": {"trpe": vals.tolist(), "trpe_se": [r.final_se for r in rs], "epochs_to_converge": ec,
+                         "wall_s": [r.train.wall_s for r in rs], "trpe_ep": [r.ep_value for r in rs]},
+        }
+    return {
+        "scenario": model.name,
+        "model_file": model_file,
+        "model": {k: v for k, v in model.summary().items() if k != "phases_per_signal"},
+        "controls": list(task.control_kinds),
+        "seeds": config.seeds,
+        "epochs": config.epochs,
+        "trpe": ("total reward per episode (all individuals, Charypar-Nagel weights of model/reward.py): the Monte Carlo mean "
+                 f"over {config.final_runs} runs of the stochastic DEDP sampler under the learned deterministic policy, seed "
+                 "2000+s for benchmark seed s (common random numbers across methods); trpe_mean/trpe_std are the mean and "
+                 "sample standard deviation over seeds; trpe_ep_mean is the EP forward pass's value of the same policies"),
+        "convergence": CONVERGENCE + f"; evaluated every {config.eval_every} epochs on {config.eval_runs} runs (seed 1000+s)",
+        "wall_s": "training time per seed in seconds, evaluation excluded",
+        "epoch": {"ep": "one EP evaluation + gradient step (optimize's defaults)", "pg": "one batch of 32 sampler runs + one Adam step",
+                  "ac": "one batch of 8 parallel episodes with DDPG updates", "gps": "one iLQR iteration on the fluid model + one supervised fit"},
+        "sumo_score": "null until validate replays replay/NAME (the hook: benchmark(..., sumo_score=...))",
+        "trpe_local": "GPS only: the same evaluation of iLQR's time-varying local controller (a diagnosis, not a global policy)",
+        "config": {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(config).items()},
+        "methods": methods,
+    }
+
+
+# ----------------------------------------------------------------------------- outputs
+def location_groups(model: Model) -> dict[str, list[int]]:
+    """Model location indices per class for the distribution plot: "at home" (the
+    facilities where tours start and end), "at work", any other activity type, and
+    "on roads"."""
+    tour_types = {model.locations[a.activities[0].facility].activity for a in model.agents
+                  if len(a.activities) > 2 and a.activities[0].type == a.activities[-1].type}
+    names = {"w": "work", "work": "work", "h": "home", "home": "home"}
+    groups: dict[str, list[int]] = {}
+    for i, loc in enumerate(model.locations):
+        if loc.is_link:
+            continue
+        label = "at home" if loc.activity in tour_types else f"at {names.get(loc.activity, loc.activity) or 'facilities'}"
+        groups.setdefault(label, []).append(i)
+    if len(groups) > 4:
+        keep = dict(list(groups.items())[:3])
+        keep["at other activities"] = [i for k, v in groups.items() if k not in keep for i in v]
+        groups = keep
+    groups["on roads"] = list(model.road_links)
+    return groups
+
+
+def _write_outputs(out_dir: Path, model: Model, task: DedpTask, config: BenchmarkConfig, runs: dict, table: dict) -> tuple[str, ...]:
+    with atomic_write(out_dir / "table.json") as fh:
+        json.dump(table, fh, indent=2)
+    with atomic_write(out_dir / "table.md") as fh:
+        fh.write(_markdown(table))
+    with atomic_write(out_dir / "curves.csv") as fh:
+        w = csv.writer(fh)
+        w.writerow(["method", "seed", "epoch", "value", "se", "train_value", "wall_s"])
+        for name, rs in runs.items():
+            for r in rs:
+                for h in r.train.history:
+                    w.writerow([name, r.train.seed, h["epoch"], repr(h["value"]), repr(h["se"]),
+                                "" if h["train_value"] is None else repr(h["train_value"]), f"{h['wall_s']:.3f}"])
+    _plot_curves(out_dir / "curves.png", model, task, runs)
+    _plot_distribution(out_dir / "distribution.png", model, runs)
+    return ("table.json", "table.md", "curves.csv", "curves.png", "distribution.png") + (("replay",) if config.replay else ())
+
+
+def _markdown(table: dict) -> str:
+    n = table["model"]["agents"]
+    lines = [f"# Benchmark: {table['scenario']} ({table['model']['locations']} locations, {n} individuals, "
+             f"{table['model']['steps']} steps), {table['seeds']} seeds x {table['epochs']} epochs", "",
+             "| method | TRPE (mean +- sd over seeds) | per individual | MC s.e. | EP-model value | epochs to converge | wall s / seed | SUMO score |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for name, m in table["methods"].items():
+        epv = "-" if m["trpe_ep_mean"] is None else f"{m['trpe_ep_mean']:.1f}"
+        sumo = "-" if m["sumo_score"] is None else f"{m['sumo_score']:.3f}"
+        lines.append(f"| {m['label']} | {m['trpe_mean']:.1f} +- {m['trpe_std']:.1f} | {m['trpe_per_agent_mean']:.3f} +- {m['trpe_per_agent_std']:.3f} "
+                     f"| {m['trpe_se_mean']:.1f} | {epv} | {m['epochs_to_converge']:.1f} | {m['wall_s']:.0f} | {sumo} |")
+    local = {n: m for n, m in table["methods"].items() if "trpe_local_mean" in m}
+    for n, m in local.items():
+        lines += ["", f"GPS's iLQR local controller (time-varying, not a global policy; a diagnosis of the supervised fit): "
+                      f"TRPE {m['trpe_local_mean']:.1f} +- {m['trpe_local_std']:.1f}."]
+    lines += ["", f"Initial policy (the scenario's own schedule, epoch 0): TRPE {next(iter(table['methods'].values()))['trpe_initial']:.1f} "
+              f"on the evaluation runs.", "", f"* TRPE: {table['trpe']}.", f"* Convergence: {table['convergence']}.",
+              f"* Wall time: {table['wall_s']}.", f"* SUMO score: {table['sumo_score']}.", ""]
+    return "\n".join(lines)
+
+
+def _plot_curves(path: Path, model: Model, task: DedpTask, runs: dict) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    pop = max(task.population, 1.0)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for name, rs in runs.items():
+        ep = np.asarray(rs[0].train.epochs)
+        v = np.array([r.train.values for r in rs]) / pop
+        m, s = v.mean(0), (v.std(0, ddof=1) if len(rs) > 1 else np.zeros(v.shape[1]))
+        line, = ax.plot(ep, m, label=LABELS[name], marker="." if len(ep) < 40 else None)
+        ax.fill_between(ep, m - s, m + s, color=line.get_color(), alpha=0.2)
+    ax.set_xlabel("epoch")
+    ax.set_ylabel("total reward per episode, per individual")
+    ax.set_title(f"{model.name}: value per epoch (mean +- sd over {len(next(iter(runs.values())))} seeds)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    with atomic_write(path, "wb") as fh:
+        fig.savefig(fh, format="png", dpi=100)
+    plt.close(fig)
+
+
+def _plot_distribution(path: Path, model: Model, runs: dict) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    groups = location_groups(model)
+    n = len(runs)
+    fig, axes = plt.subplots(1, n, figsize=(3.6 * n + 0.5, 3.4), sharey=True, squeeze=False)
+    hours = (model.time.begin_s + model.time.step_s * np.arange(model.time.steps + 1)) / 3600.0
+    for ax, (name, rs) in zip(axes[0], runs.items()):
+        mean = np.mean([r.mean_counts for r in rs], axis=0)  # [H+1, M]
+        for label, idx in groups.items():
+            ax.plot(hours, mean[:, idx].sum(1), label=label)
+        ax.set_title(LABELS[name])
+        ax.set_xlabel("hour of day")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("individuals (Monte Carlo mean)")
+    axes[0][-1].legend(fontsize=8)
+    fig.suptitle(f"{model.name}: where people are under each learned policy")
+    fig.tight_layout()
+    with atomic_write(path, "wb") as fh:
+        fig.savefig(fh, format="png", dpi=100)
+    plt.close(fig)
+
+
+# ----------------------------------------------------------------------------- CLI
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", type=Path, help="a bundled scenario folder (e.g. networks/synthtown) or a model file")
+    p.add_argument("--methods", default=",".join(METHODS), help=f"comma list of {','.join(METHODS)} (default all)")
+    p.add_argument("--seeds", type=int, default=5, help="seeds per method (default 5)")
+    p.add_argument("--epochs", type=int, default=100, help="training epochs per method and seed (default 100)")
+    p.add_argument("--eval-every", type=int, default=5, help="epochs between evaluations for the curves (default 5)")
+    p.add_argument("--eval-runs", type=int, default=16, help="sampler runs per curve evaluation (default 16)")
+    p.add_argument("--final-runs", type=int, default=200, help="sampler runs for the final value (default 200)")
+    p.add_argument("--controls", default=None, help="comma list of departures,routes,signals (default: all the model has)")
+    p.add_argument("--sample-factor", type=float, default=None, help="for a scenario folder: override the README's --sample-factor")
+    p.add_argument("--no-ep-value", action="store_true", help="skip the EP forward-pass value of each final policy")
+    p.add_argument("--no-replay", action="store_true", help="do not write replay/NAME RUN_DIRs")
+    p.add_argument("--jobs", type=int, default=1, help="processes running (method, seed) pairs in parallel (same results)")
+    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("-o", "--output", type=Path, required=True, help="DIR for table.json, table.md, curves.png, distribution.png")
+    p.set_defaults(run=_run)
+
+
+def _run(args) -> int:
+    cfg = BenchmarkConfig(
+        methods=tuple(m.strip() for m in args.methods.split(",") if m.strip()), seeds=args.seeds, epochs=args.epochs,
+        eval_runs=args.eval_runs, eval_every=args.eval_every, final_runs=args.final_runs,
+        controls=tuple(c.strip() for c in args.controls.split(",") if c.strip()) if args.controls else None,
+        ep_value=not args.no_ep_value, replay=not args.no_replay,
+    )
+    t0 = time.perf_counter()
+    res = benchmark(args.scenario, args.output, cfg, sample_factor=args.sample_factor, progress=not args.no_progress, jobs=args.jobs)
+    for name, m in res.table["methods"].items():
+        print(f"{name}: trpe {m['trpe_mean']:.2f} +- {m['trpe_std']:.2f} ({m['trpe_per_agent_mean']:.3f} per individual), "
+              f"converged in {m['epochs_to_converge']:.1f} epochs, {m['wall_s']:.1f} s per seed")
+    print(f"{res.out_dir}: wrote {', '.join(res.outputs)} in {time.perf_counter() - t0:.0f} s")
+    return 0

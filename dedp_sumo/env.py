@@ -1,0 +1,306 @@
+"""The DEDP simulator as a gymnasium environment (public API).
+
+``DedpEnv`` runs the stochastic sampler of the DEDP (:mod:`dedp_sumo.simulate.sampler`,
+the exact dynamics that EP approximates) one step at a time, with the same reward
+weights as EP's objective (:mod:`dedp_sumo.model.reward`), so an episode's total
+reward is directly comparable with ``dedp-sumo optimize``'s value::
+
+    import gymnasium as gym
+    import dedp_sumo.env                       # registers "DedpSumo-v0"
+    env = gym.make("DedpSumo-v0", model="runs/synthtown.json.gz")
+    obs, info = env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+
+Construction: ``DedpEnv(model, controls=None, action_mode="absolute",
+residual_scale=None, dtype=torch.float32)``.  ``model`` is a :class:`Model` or the
+path of a model file from ``import-network``.  ``controls`` is a subset of
+``("departures", "routes", "signals")``; the default is every control the model has.
+
+Observation, ``Box`` float32 of length ``M + n_dep + 3``:
+
+* ``obs[:M]``: the number of individuals at every location, in ``model.locations``
+  order (facilities and road links), in ``[0, K_m]`` (K_m the location's bound);
+* ``obs[M:M + n_dep]``: the share of each departure control's planned departures that
+  have left so far (``model.departures`` order), in ``[0, 1]``;
+* ``obs[-3:]``: sin and cos of the time of day, and the elapsed share of the horizon.
+
+Action, ``Box`` float32; its layout is in :attr:`DedpTask.action_names` (one name
+per entry).  The segments, in this order, for the controls that are on:
+
+* ``action_mode="absolute"`` (the controls themselves, all in ``[0, 1]``):
+
+  - departures: the probability that one individual at the facility leaves within
+    the step, per departure control;
+  - routes: a weight per event of every diverge, normalised within the diverge into
+    the split;
+  - signals: a weight per green phase, normalised within the signal into the shares
+    of its green time (yellow and all-red are kept, and min/max green are respected).
+
+* ``action_mode="residual"`` (all in ``[-1, 1]``; 0 is the scenario's own policy):
+
+  - departures: a shift of the facility's planned cumulative departure curve by
+    ``residual_scale["departures"] * a`` seconds (default 2 h; positive brings
+    departures forward).  People leave as ``optimize`` releases them: the backlog of
+    the shifted curve over the people present, so a facility never releases more than
+    its plans and stops once they have left;
+  - routes and signals: logit offsets of ``residual_scale[kind] * a`` on the
+    scenario's own splits and green shares.
+
+Reward: ``sum_m w[m, t] x_m(t)`` for the state ``x(t)`` reached by the step, with the
+Charypar-Nagel weights ``w`` of :func:`dedp_sumo.model.reward.reward_weights`.  An
+episode is the model's horizon (``model.time.steps`` steps); it ends with
+``terminated=True`` (time is part of the observation).  ``reset(seed=)`` seeds the
+sampler (a ``torch.Generator``), so a seed fixes the whole episode.
+
+:class:`DedpTask` holds what the environment and the batched baselines share: the
+compiled model, the observation and the action -> :class:`StepControls` mapping for a
+batch of runs at once (``observe``, ``features``, ``controls``, ``reward``).
+"""
+from __future__ import annotations
+
+import math
+import os
+from typing import Sequence
+
+import gymnasium as gym
+import numpy as np
+import torch
+from gymnasium import spaces
+
+from dedp_sumo.errors import ConfigError
+from dedp_sumo.inference.compiled import CompiledModel, compile_model
+from dedp_sumo.inference.ep import Engine
+from dedp_sumo.inference.kernel import StepControls
+from dedp_sumo.model.core import Model
+from dedp_sumo.optim.policies import CONTROLS, ControlMap
+from dedp_sumo.simulate.sampler import Sampler
+
+ENV_ID = "DedpSumo-v0"
+ACTION_MODES = ("absolute", "residual")
+#: per unit of residual action: the departure-curve shift in seconds, and the logit
+#: offsets of splits and green shares
+RESIDUAL_SCALE = {"departures": 7200.0, "routes": 6.0, "signals": 4.0}
+_WEIGHT_FLOOR = 1e-6  # absolute weights -> logits: log(w + floor), so an all-zero weight stays finite
+
+
+def _load(model: Model | str | os.PathLike) -> Model:
+    if isinstance(model, Model):
+        return model
+    from dedp_sumo.model.io import load_model
+
+    return load_model(model)
+
+
+def available_controls(model: Model) -> tuple[str, ...]:
+    """The control kinds the model offers (departures, routes, signals)."""
+    has = {"departures": bool(model.departures), "routes": bool(model.diverges),
+           "signals": any(sp.green_phases for sp in model.signals)}
+    return tuple(c for c in CONTROLS if has[c])
+
+
+class DedpTask:
+    """One model as a control problem for batches of runs (flat location order).
+
+    ``x`` is ``[B, M]`` counts in the compiled model's flat order, ``departed``
+    ``[B, n_dep]`` cumulative departures, ``t`` the step index (an int, or a ``[B]``
+    long tensor for rows at different times), ``a`` ``[B, act_dim]`` actions.
+    """
+
+    def __init__(self, model: Model | str | os.PathLike, controls: Sequence[str] | None = None,
+                 action_mode: str = "absolute", residual_scale: dict | None = None,
+                 device: str | torch.device = "cpu", dtype=torch.float32):
+        model = _load(model)
+        self.model = model
+        offered = available_controls(model)
+        if controls is None:
+            controls = offered
+        controls = tuple(controls)
+        bad = [c for c in controls if c not in CONTROLS]
+        if bad:
+            raise ConfigError(f"controls {', '.join(bad)}: unknown; choose from {', '.join(CONTROLS)}")
+        controls = tuple(c for c in controls if c in offered)
+        if not controls:
+            raise ConfigError(f"model {model.name}: none of the requested controls exists (it offers {', '.join(offered) or 'none'}); nothing to learn")
+        if action_mode not in ACTION_MODES:
+            raise ConfigError(f"action_mode {action_mode!r}: choose {' or '.join(ACTION_MODES)}")
+        self.control_kinds, self.action_mode = controls, action_mode
+        self.scale = {**RESIDUAL_SCALE, **(residual_scale or {})}
+        cm = compile_model(model, device=device, dtype=dtype)
+        self.cm: CompiledModel = cm
+        pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long, device=cm.device)
+        self.engine = Engine(cm, pos, compile=False)
+        # one interval over the whole horizon: the actions are per step, the map is
+        # only used for its base logits, softmaxes and the planned departure curve
+        self.cmap = ControlMap(model, cm, controls, route_interval_s=1e12, signal_interval_s=1e12)
+        self.cmap.set_curve(self.cmap.base_dep_logit)
+        self.curve = self.cmap._curve  # [n_dep, H] planned cumulative departures (the schedule)
+        self.M, self.H, self.n_dep = cm.M, cm.H, len(model.departures)
+        self.n_div = int(self.cmap.div_events.numel())
+        self.n_sig = int(cm.phase_signal.numel())
+        self.position = torch.as_tensor(cm.position, dtype=torch.long, device=cm.device)
+        self.population = float(cm.x0.sum())
+        self.dep_total = self.cmap.dep_total
+        sizes = {"departures": self.n_dep, "routes": self.n_div, "signals": self.n_sig}
+        self.segments: dict[str, slice] = {}
+        i = 0
+        for c in controls:
+            self.segments[c] = slice(i, i + sizes[c])
+            i += sizes[c]
+        self.act_dim = i
+        self.obs_dim = self.M + self.n_dep + 3
+        names = []
+        for c in controls:
+            if c == "departures":
+                names += [f"departure:{model.locations[d.facility].id}" for d in model.departures]
+            elif c == "routes":
+                names += [f"split:{model.locations[model.events[int(e)].src].id}->{model.locations[model.events[int(e)].dst].id}"
+                          for e in self.cmap.div_events.tolist()]
+            else:
+                for si, sp in enumerate(model.signals):
+                    names += [f"green:{sp.id}:{p}" for p in sp.green_phases]
+        self.action_names = tuple(names)
+        lo = -1.0 if action_mode == "residual" else 0.0
+        self.action_low = np.full(self.act_dim, lo, dtype=np.float32)
+        self.action_high = np.ones(self.act_dim, dtype=np.float32)
+        K_model = cm.K[self.position].cpu().numpy().astype(np.float32)
+        self.obs_low = np.concatenate([np.zeros(self.M + self.n_dep, np.float32), np.array([-1, -1, 0], np.float32)])
+        self.obs_high = np.concatenate([K_model, np.ones(self.n_dep + 3, np.float32)])
+
+    # -- state -> observation ----------------------------------------------------
+    def _t(self, t, B: int) -> torch.Tensor:
+        cm = self.cm
+        if isinstance(t, torch.Tensor):
+            return t.to(cm.device).long().expand(B) if t.dim() == 0 else t.to(cm.device).long()
+        return torch.full((B,), int(t), dtype=torch.long, device=cm.device)
+
+    def _time_features(self, t: torch.Tensor, dtype) -> torch.Tensor:
+        cm, tg = self.cm, self.model.time
+        secs = tg.begin_s + tg.step_s * t.to(dtype)
+        tod = 2 * math.pi * secs / 86400.0
+        return torch.stack([torch.sin(tod), torch.cos(tod), t.to(dtype) / max(cm.H, 1)], dim=1)
+
+    def departed_share(self, departed: torch.Tensor) -> torch.Tensor:
+        return (departed / self.dep_total.clamp(min=1.0)).clamp(0.0, 1.0)
+
+    def observe(self, t, x: torch.Tensor, departed: torch.Tensor) -> torch.Tensor:
+        """The environment's observation (counts in model order) for a batch: [B, obs_dim]."""
+        tt = self._t(t, x.shape[0])
+        return torch.cat([x[:, self.position], self.departed_share(departed).to(x.dtype), self._time_features(tt, x.dtype)], dim=1)
+
+    def features(self, t, x: torch.Tensor, departed: torch.Tensor) -> torch.Tensor:
+        """The observation scaled for neural networks: counts over the population."""
+        o = self.observe(t, x, departed)
+        return torch.cat([o[:, : self.M] / max(self.population, 1.0), o[:, self.M:]], dim=1)
+
+    def features_of_observation(self, obs: torch.Tensor) -> torch.Tensor:
+        return torch.cat([obs[:, : self.M] / max(self.population, 1.0), obs[:, self.M:]], dim=1)
+
+    def reward(self, t, x: torch.Tensor) -> torch.Tensor:
+        """Reward of the state ``x`` at step ``t`` (the state after ``t`` steps): [B]."""
+        w = self.cm.reward.to(x.dtype)
+        if isinstance(t, torch.Tensor) and t.dim() > 0:
+            return (x * w[:, t].T).sum(1)
+        return x @ w[:, int(t)]
+
+    # -- action -> controls --------------------------------------------------------
+    def backlog_fraction(self, t, x: torch.Tensor, departed: torch.Tensor, shift: torch.Tensor | None = None) -> torch.Tensor:
+        """The schedule's release rule (as ``optimize``'s policies): the planned
+        departures due by the end of step ``t`` (the curve read ``shift`` steps later,
+        linearly interpolated), not yet made, over the people present: [B, n_dep]."""
+        B = x.shape[0]
+        tt = self._t(t, B).clamp(max=self.H - 1)
+        curve = self.curve.T.to(x.dtype)  # [H, n_dep]
+        if shift is None:
+            planned = curve[tt]
+        else:
+            pos = (tt.to(x.dtype)[:, None] + shift).clamp(0.0, self.H - 1.0)
+            i0 = pos.detach().floor().long().clamp(max=self.H - 1)
+            i1 = (i0 + 1).clamp(max=self.H - 1)
+            w = pos - i0.to(x.dtype)
+            planned = curve.gather(0, i0) * (1 - w) + curve.gather(0, i1) * w
+        present = x[:, self.cmap.dep_pos]
+        due = planned - departed
+        return torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
+
+    def controls(self, t, x: torch.Tensor, departed: torch.Tensor, a: torch.Tensor | None) -> StepControls:
+        """Batched controls ``[B, n]`` for actions ``a`` (None: the scenario's own)."""
+        B, cm, cmap = x.shape[0], self.cm, self.cmap
+        dt = x.dtype
+        seg = lambda kind: None if a is None or kind not in self.segments else a[:, self.segments[kind]].to(dt)
+        ad, av, asg = seg("departures"), seg("routes"), seg("signals")
+        if ad is None:
+            dep = self.backlog_fraction(t, x, departed)
+        elif self.action_mode == "absolute":
+            dep = ad.clamp(0.0, 1.0)
+        else:
+            dep = self.backlog_fraction(t, x, departed, self.scale["departures"] / cm.dt * ad)
+        div = cmap.base_div_logit.to(dt)[None, :].expand(B, -1)
+        if av is not None:
+            div = torch.log(av.clamp(min=0.0) + _WEIGHT_FLOOR) if self.action_mode == "absolute" else div + self.scale["routes"] * av
+        sig = cmap.base_sig_logit.to(dt)[None, :].expand(B, -1)
+        if asg is not None:
+            sig = torch.log(asg.clamp(min=0.0) + _WEIGHT_FLOOR) if self.action_mode == "absolute" else sig + self.scale["signals"] * asg
+        c = cmap.to_controls(dep, div.T, sig.T)
+        split = c.split.T if c.split.dim() == 2 else c.split[None, :].expand(B, -1)
+        green = c.green.T if c.green.dim() == 2 else c.green[None, :].expand(B, -1)
+        return StepControls(dep_prob=c.dep_prob, split=split, green=green)
+
+    def initial(self, runs: int):
+        x = self.cm.x0.round()[None, :].repeat(runs, 1)
+        return x, torch.zeros(runs, self.n_dep, dtype=self.cm.dtype, device=self.cm.device)
+
+
+class DedpEnv(gym.Env):
+    """One run of the DEDP as a gymnasium environment (see the module docstring)."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, model: Model | str | os.PathLike, controls: Sequence[str] | None = None,
+                 action_mode: str = "absolute", residual_scale: dict | None = None, dtype=torch.float32,
+                 render_mode: str | None = None):
+        self.task = DedpTask(model, controls, action_mode, residual_scale, dtype=dtype)
+        self.render_mode = render_mode
+        task = self.task
+        self.observation_space = spaces.Box(task.obs_low, task.obs_high, dtype=np.float32)
+        self.action_space = spaces.Box(task.action_low, task.action_high, dtype=np.float32)
+        self._gen = torch.Generator(device=task.cm.device)
+        self._sampler = Sampler(task.cm, task.engine, self._gen)
+        self._t = 0
+        self._x = self._departed = None
+
+    def _obs(self) -> np.ndarray:
+        o = self.task.observe(self._t, self._x, self._departed)[0]
+        return o.detach().cpu().numpy().astype(np.float32)
+
+    def _info(self) -> dict:
+        tg = self.task.model.time
+        return {"step": self._t, "time_s": tg.begin_s + tg.step_s * self._t}
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        self._gen.manual_seed(int(self.np_random.integers(0, 2**62)))
+        self._t = 0
+        self._x, self._departed = self.task.initial(1)
+        return self._obs(), self._info()
+
+    def step(self, action):
+        if self._x is None:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        if self._t >= self.task.H:
+            raise gym.error.ResetNeeded("the episode has ended; call reset()")
+        a = torch.as_tensor(np.asarray(action, dtype=np.float32), dtype=self.task.cm.dtype, device=self.task.cm.device).reshape(1, -1)
+        if a.shape[1] != self.task.act_dim:
+            raise ValueError(f"action has {a.shape[1]} entries, the action space {self.task.act_dim}")
+        a = torch.minimum(torch.maximum(a, torch.as_tensor(self.task.action_low, dtype=a.dtype)), torch.as_tensor(self.task.action_high, dtype=a.dtype))
+        with torch.no_grad():
+            ctrl = self.task.controls(self._t, self._x, self._departed, a)
+            out = self._sampler.step(self._x, self._departed, self._t, ctrl)
+        self._x, self._departed = out.x, out.departed
+        self._t += 1
+        reward = float(self.task.reward(self._t, self._x)[0])
+        terminated = self._t >= self.task.H
+        return self._obs(), reward, terminated, False, self._info()
+
+
+if ENV_ID not in gym.registry:
+    gym.register(id=ENV_ID, entry_point="dedp_sumo.env:DedpEnv")

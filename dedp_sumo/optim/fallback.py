@@ -1,0 +1,257 @@
+"""Fall back to the scenario's own controls where the model predicts no gain.
+
+After ``optimize`` the learned policy is compared, in the model, with the scenario's
+own controls, one optimized control kind at a time:
+
+* **signals**: the programs' own green shares (``CompiledModel.phase_default``);
+* **routes**: the demand's own splits at every diverge (``CompiledModel.split0``);
+* **departures**: the planned schedule (each facility's planned cumulative departures,
+  released as SUMO releases them: the backlog leaves as far as people are there).
+
+The value of a policy is its EP value (the optimizer's objective: total reward per
+episode), evaluated the way the optimizer evaluates in an epoch (with its current
+backward messages for ``--inference ep``).  For every
+kind ``k`` the *gain* is ``V(learned) - V(learned, with k the scenario's own)``; a
+kind whose gain does not exceed the margin falls back.  If what is left learned does
+not beat the scenario's own controls of all the considered kinds by the margin
+either, everything falls back.
+
+Signals whose own program is adaptive (actuated, delay_based, ...) keep it: the
+model sees every program as fixed green shares, so it cannot value the adaptive
+controller SUMO runs (:func:`adaptive_signals`); the learned policy is valued as it
+can be deployed, with those signals on their own programs.
+
+The margin is the value of one second of travel per agent (``|traveling|`` utils per
+hour x 1 s x the population), at least ``1e-5`` of the value's magnitude:
+
+* the value of trip-only demand is minus the total delay (travel and departure
+  delay) priced at ``traveling``, so the margin says "the model predicts that the
+  average vehicle saves at least one second";
+* one second per vehicle is below what SUMO resolves between seeds on a scenario
+  (the bundled grid's mean delay varies by several seconds from seed to seed), so a
+  smaller predicted gain could not be told from noise when it is validated, and
+  acting on it would only risk the scenario's own, engineered programs;
+* ``1e-5`` relative is the float32 accumulation error of a value summed over the
+  horizon's steps and locations (a policy equal to the scenario's own differs by
+  that much at most).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from dedp_sumo.inference.ep import Trajectory, forward_messages
+from dedp_sumo.inference.kernel import StepControls
+from dedp_sumo.model.schedule import planned_departures
+
+#: control kinds in the order they are considered
+KINDS = ("departures", "routes", "signals")
+#: seconds of travel per agent a learned control must be predicted to save
+MIN_GAIN_S_PER_AGENT = 1.0
+#: float32 resolution of a value summed over a horizon
+VALUE_REL_TOL = 1e-5
+
+
+def adaptive_signals(model) -> tuple[int, ...]:
+    """Signals whose own program is not fixed-time (actuated, delay_based, NEMA, ...).
+
+    The model sees a program as green shares of a fixed cycle; an adaptive
+    controller's phase durations are only where it starts, so the model's value of
+    "the scenario's own" is not the value of what SUMO runs, and a fixed-time plan
+    cannot be shown to gain on it.  These signals keep their own programs."""
+    return tuple(i for i, s in enumerate(model.signals) if s.kind != "static")
+
+
+def _adaptive_phase_mask(opt) -> torch.Tensor | None:
+    adaptive = set(adaptive_signals(opt.model))
+    if not adaptive or not len(opt.cm.phase_signal):
+        return None
+    sig = opt.cm.phase_signal.cpu().tolist()
+    return torch.as_tensor([s in adaptive for s in sig], dtype=torch.bool, device=opt.cm.device)
+
+
+def optimized_kinds(opt) -> tuple[str, ...]:
+    """The control kinds the run optimized that the model actually has.  (Signals
+    whose programs are all adaptive are considered too: as deployed, their learned
+    greens are the programs' own, so they gain nothing and fall back.)"""
+    model, cm = opt.model, opt.cm
+    has = {"departures": bool(model.departures) and bool(model.agents),
+           "routes": bool(cm.n_diverges),
+           "signals": bool(len(cm.phase_signal))}
+    return tuple(k for k in KINDS if k in opt.config.controls and has[k])
+
+
+def margin(opt, min_gain_s: float = MIN_GAIN_S_PER_AGENT, reference: float = 0.0) -> float:
+    """The smallest predicted gain (utils per episode) that counts as a gain."""
+    per_s = abs(opt.model.scoring.traveling) / 3600.0
+    return max(min_gain_s * per_s * opt.population, VALUE_REL_TOL * abs(reference))
+
+
+def planned_curve(opt) -> torch.Tensor:
+    """Planned cumulative departures at the end of every step, [n_dep, H] (the
+    scenario's own schedule, exactly: no smoothing floor, step resolution)."""
+    model, cm = opt.model, opt.cm
+    H = cm.H
+    tg = model.time
+    counts = np.zeros((len(model.departures), max(H, 1)))
+    for c, spells in enumerate(planned_departures(model)):
+        for _, dep in spells:
+            if dep >= tg.end_s:
+                continue  # after the horizon: not part of the episode (as ControlMap counts)
+            counts[c, int(np.clip((dep - tg.begin_s) // tg.step_s, 0, H - 1))] += 1
+    return torch.as_tensor(np.cumsum(counts, axis=1)[:, :H], dtype=cm.dtype, device=cm.device)
+
+
+class WithOwnControls:
+    """A policy whose controls of the kinds in ``own`` are the scenario's own; the
+    other kinds come from ``policy`` (table or neural network) unchanged, except the
+    greens of adaptive signals, which always stay their programs' own (they are never
+    written: :func:`adaptive_signals`)."""
+
+    def __init__(self, opt, own, policy=None):
+        self.policy = policy if policy is not None else opt.policy
+        self.cm, self.cmap = opt.cm, opt.cmap
+        self.own = frozenset(own)
+        self._curve = planned_curve(opt) if "departures" in self.own and opt.model.departures else None
+        self._adaptive = _adaptive_phase_mask(opt)
+
+    def begin_pass(self) -> None:
+        fn = getattr(self.policy, "begin_pass", None)
+        if fn is not None:
+            fn()
+
+    def __call__(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> StepControls:
+        ctrl = self.policy(t, mean, departed)
+        dep, split, green = ctrl.dep_prob, ctrl.split, ctrl.green
+        if self._curve is not None:
+            present = mean[self.cmap.dep_pos]
+            due = self._curve[:, t] - departed
+            dep = torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
+        if "routes" in self.own:
+            split = self.cm.split0
+        if "signals" in self.own:
+            green = self.cm.phase_default
+        elif self._adaptive is not None:
+            green = torch.where(self._adaptive, self.cm.phase_default, green)
+        return StepControls(dep, split, green)
+
+
+@torch.no_grad()
+def evaluate(opt, policy) -> Trajectory:
+    """``policy`` evaluated as the optimizer evaluates its own in an epoch: one forward
+    pass with the optimizer's current backward messages (EP; none, i.e. mean field,
+    before the first refresh or with ``--inference meanfield``).  Every compared policy
+    sees the same messages, and a pass costs what an epoch's evaluation costs
+    (recomputing messages per policy would cost ``2 x ep_sweeps`` passes more each)."""
+    return forward_messages(opt.engine, policy, opt.betas, opt.objective)
+
+
+def policy_value(opt, policy) -> float:
+    return float(evaluate(opt, policy).value)
+
+
+@dataclass(frozen=True)
+class FallbackDecision:
+    kinds: tuple[str, ...]  # the optimized kinds that were considered
+    fallen_back: tuple[str, ...]  # kinds whose controls are the scenario's own in the outputs
+    value_learned: float  # V(learned policy)
+    value_own: float  # V(scenario's own controls of every considered kind)
+    value_final: float  # V(what the outputs hold)
+    margin: float
+    population: float  # individuals (the value per agent is value / population)
+    per_kind: dict = field(default_factory=dict)  # kind -> {value_learned, value_own, gain, fallback}
+    #: ids of the signals that keep their own adaptive programs whatever was learned
+    adaptive_signals: tuple[str, ...] = ()
+    #: the model's trajectory under what the outputs hold (for prediction.csv)
+    trajectory: Trajectory | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def kept(self) -> tuple[str, ...]:
+        return tuple(k for k in self.kinds if k not in self.fallen_back)
+
+    def policy(self, opt):
+        """The policy the outputs hold (the learned one where nothing fell back and no
+        signal is adaptive)."""
+        if self.fallen_back or self.adaptive_signals:
+            return WithOwnControls(opt, self.fallen_back)
+        return opt.policy
+
+    def to_json(self) -> dict:
+        per_agent = lambda v: v / self.population if self.population else None
+        return {
+            "rule": (f"a control kind falls back to the scenario's own when the model's value with the learned controls "
+                     f"is not higher than with the scenario's own by more than the margin ({MIN_GAIN_S_PER_AGENT:g} s "
+                     f"of travel per agent, at least {VALUE_REL_TOL:g} of |value|)"),
+            "considered": list(self.kinds),
+            "fallen_back": list(self.fallen_back),
+            "kept": list(self.kept),
+            "margin": self.margin,
+            "value_learned": self.value_learned,
+            "value_own": self.value_own,
+            "value_final": self.value_final,
+            "predicted_gain": self.value_learned - self.value_own,
+            "value_learned_per_agent": per_agent(self.value_learned),
+            "value_own_per_agent": per_agent(self.value_own),
+            "per_kind": self.per_kind,
+            "adaptive_signals_kept": list(self.adaptive_signals),
+        }
+
+
+def decide(opt, min_gain_s: float = MIN_GAIN_S_PER_AGENT) -> FallbackDecision:
+    """Compare the learned controls with the scenario's own in the model (see the
+    module docstring) and say which kinds fall back."""
+    kinds = optimized_kinds(opt)
+    adaptive = tuple(opt.model.signals[i].id for i in adaptive_signals(opt.model)) if "signals" in opt.config.controls else ()
+    trajs: dict[tuple[str, ...], Trajectory] = {}
+
+    def value(own: tuple[str, ...]) -> float:
+        # own == (): the learned policy as it can be deployed (adaptive signals keep their programs)
+        pol = WithOwnControls(opt, own) if own or adaptive else opt.policy
+        trajs[own] = evaluate(opt, pol)
+        return float(trajs[own].value)
+
+    v_learned = value(())
+    if not kinds:
+        return FallbackDecision((), (), v_learned, v_learned, v_learned, margin(opt, min_gain_s, v_learned), opt.population,
+                                adaptive_signals=adaptive, trajectory=trajs[()])
+    v_own = value(kinds)
+    mg = margin(opt, min_gain_s, max(abs(v_learned), abs(v_own)))
+    per_kind: dict[str, dict] = {}
+    for k in kinds:
+        v_k = v_own if len(kinds) == 1 else value((k,))
+        gain = v_learned - v_k
+        per_kind[k] = {"value_learned": v_learned, "value_own": v_k, "gain": gain, "fallback": not gain > mg}
+    fallen = tuple(k for k in kinds if per_kind[k]["fallback"])
+    if len(fallen) == len(kinds):
+        fallen, v_final = kinds, v_own
+    elif fallen:
+        v_final = trajs[fallen].value if fallen in trajs else value(fallen)
+    else:
+        v_final = v_learned
+    if not v_final - v_own > mg:
+        # what is left learned does not beat the scenario's own controls either
+        fallen, v_final = kinds, v_own
+    return FallbackDecision(kinds, fallen, v_learned, v_own, float(v_final), mg, opt.population, per_kind, adaptive,
+                            trajectory=trajs[fallen])
+
+
+@torch.no_grad()
+def own_tables(opt, tables: dict, fallen_back) -> dict:
+    """``policy_tables``' output with the fallen-back kinds replaced by the scenario's own."""
+    cm = opt.cm
+    out = dict(tables)
+    mask = _adaptive_phase_mask(opt)
+    if tables.get("green") is not None and ("signals" in fallen_back or mask is not None):
+        g = np.array(tables["green"], dtype=float)
+        own = np.repeat(cm.phase_default.cpu().numpy()[:, None], g.shape[1], axis=1)
+        rows = np.ones(len(g), dtype=bool) if "signals" in fallen_back else mask.cpu().numpy()
+        g[rows] = own[rows]
+        out["green"] = g
+    if "routes" in fallen_back and tables.get("split") is not None:
+        s = np.asarray(tables["split"])
+        out["split"] = np.repeat(cm.split0.cpu().numpy()[:, None], s.shape[1], axis=1)
+    if "departures" in fallen_back and opt.model.departures:
+        out["planned_curve"] = planned_curve(opt).cpu().numpy()
+    return out

@@ -1,0 +1,104 @@
+"""``dedp-sumo benchmark`` end to end on a tiny model: every output with its schema,
+the replay RUN_DIRs, seeding, and scenario folders."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from dedp_sumo.cli import main
+from dedp_sumo.baselines.common import convergence_epoch
+from dedp_sumo.commands.benchmark import METHODS, location_groups, resolve_scenario
+from dedp_sumo.importers import safexml
+from dedp_sumo.model.io import save_model
+from dedp_sumo.optim.export import load_policy
+
+from models import signal_model
+
+REPO = Path(__file__).resolve().parents[1]
+ARGS = ["--seeds", "2", "--epochs", "2", "--eval-every", "1", "--eval-runs", "4", "--final-runs", "8", "--no-progress"]
+KEYS = ("trpe_mean", "trpe_std", "epochs_to_converge", "wall_s", "sumo_score")
+
+
+@pytest.fixture(scope="module")
+def bench(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("bench")
+    model_file = tmp / "signal.json"
+    save_model(signal_model(n_a=10, n_b=5, steps=20), model_file)
+    out = tmp / "out"
+    assert main(["benchmark", str(model_file), *ARGS, "-o", str(out)]) == 0
+    return model_file, out
+
+
+def test_benchmark_writes_every_output_with_its_schema(bench):
+    model_file, out = bench
+    table = json.loads((out / "table.json").read_text())
+    assert set(table["methods"]) == set(METHODS)
+    assert "within" in table["convergence"] and "final" in table["convergence"]
+    for name, m in table["methods"].items():
+        for k in KEYS:
+            assert k in m, (name, k)
+        assert m["sumo_score"] is None
+        assert len(m["per_seed"]["trpe"]) == 2
+        assert m["trpe_std"] >= 0 and m["wall_s"] > 0
+        assert 0 <= m["epochs_to_converge"] <= 2
+        # the table's mean is the mean of the per-seed values
+        assert m["trpe_mean"] == pytest.approx(sum(m["per_seed"]["trpe"]) / 2)
+    assert "trpe_local_mean" in table["methods"]["gps"]
+    md = (out / "table.md").read_text()
+    for m in table["methods"].values():
+        assert m["label"] in md
+    for png in ("curves.png", "distribution.png"):
+        data = (out / png).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
+    rows = (out / "curves.csv").read_text().splitlines()
+    assert rows[0] == "method,seed,epoch,value,se,train_value,wall_s"
+    assert len(rows) == 1 + len(METHODS) * 2 * 3  # epochs 0, 1, 2 per method and seed
+    for name in METHODS:
+        rd = out / "replay" / name
+        doc = load_policy(rd / "policy.pt")  # what validate reads
+        assert doc["model_file"] == str(model_file)
+        tls = [el for ev, el in safexml.iter_elements(rd / "signals.add.xml") if ev == "end" and el.tag == "tlLogic"]
+        assert tls, name
+        veh = [el for ev, el in safexml.iter_elements(rd / "routes.rou.xml") if ev == "end" and el.tag == "vehicle"]
+        assert len(veh) == 15, name
+        assert json.loads((rd / "run.json").read_text())["model_file"] == str(model_file)
+
+
+def test_seed_fixes_each_methods_result_independently_of_the_others(bench, tmp_path):
+    """Rerun two of the methods in two processes: the same per-seed values."""
+    model_file, out = bench
+    first = json.loads((out / "table.json").read_text())["methods"]
+    again = tmp_path / "again"
+    assert main(["benchmark", str(model_file), *ARGS, "--methods", "gps,ac", "--jobs", "2", "--no-replay", "--no-ep-value",
+                 "-o", str(again)]) == 0
+    second = json.loads((again / "table.json").read_text())["methods"]
+    assert set(second) == {"gps", "ac"}
+    for name in second:
+        assert second[name]["per_seed"]["trpe"] == first[name]["per_seed"]["trpe"]
+
+
+def test_unknown_method_is_a_config_error(tmp_path, capsys):
+    model_file = tmp_path / "m.json"
+    save_model(signal_model(n_a=3, n_b=2, steps=5), model_file)
+    assert main(["benchmark", str(model_file), "--methods", "ep,sarsa", "-o", str(tmp_path / "o")]) == 2
+    assert "ConfigError" in capsys.readouterr().err
+
+
+def test_scenario_folder_is_imported_as_its_readme_says(tmp_path):
+    model, model_file = resolve_scenario(REPO / "networks" / "synthtown", tmp_path)
+    assert model.sample_factor == 0.2 and len(model.agents) == 50
+    assert model_file == tmp_path / "model.json.gz" and model_file.is_file()
+    groups = location_groups(model)
+    assert list(groups) == ["at home", "at work", "on roads"]
+    assert len(groups["on roads"]) == 23
+
+
+def test_convergence_epoch_definition():
+    # rises, then stays within 5% of the gain of the final value from epoch 3 on
+    assert convergence_epoch([0.0, 5.0, 9.0, 9.8, 10.1, 9.9, 10.0, 10.0]) == 3
+    # noise: two standard errors widen the band
+    assert convergence_epoch([0.0, 9.0, 11.0, 9.5, 10.0, 10.4], ses=[1.0] * 6) == 1
+    # evaluated every 5 epochs: reported in epochs
+    assert convergence_epoch([0.0, 6.0, 10.0, 10.0, 10.0], epochs=[0, 5, 10, 15, 20]) == 10
