@@ -26,11 +26,11 @@ Sizes (environment variables):
 * ``DEDP_FUZZ_EXAMPLES``: inputs per target (default: each target's CI size, 684
   inputs in about 35 s on a loaded 2-core machine); ``DEDP_FUZZ_SEED``: a
   hypothesis seed (default: derandomized, so CI runs the same inputs every time);
-* ``DEDP_FUZZ_DEADLINE_S`` (default 20 s) and ``DEDP_FUZZ_MEMORY_MB`` (default 256);
+* ``DEDP_FUZZ_DEADLINE_S`` (default 60 s) and ``DEDP_FUZZ_MEMORY_MB`` (default 256);
 * ``DEDP_FUZZ_REPORT=FILE``: write the summary as JSON (atomically) when the module
   finishes, for the fault report of issue 6::
 
-    {"format": "dedp-sumo-fuzz", "version": 1, "examples_per_target": N or "ci",
+    {"format": "dedp-sumo-fuzz", "version": 1, "machine", "commit", "examples_per_target": N or "ci",
      "seed", "deadline_s", "memory_mb", "memory": how memory was measured,
      "inputs", "crashes", "hangs", "memory_failures", "message_failures", "wall_s",
      "targets": {NAME: {"mutated": file, "inputs", "imported", "errors": {ErrorName: n},
@@ -90,8 +90,10 @@ GAME = _game_dir()
 
 EXAMPLES = int(os.environ["DEDP_FUZZ_EXAMPLES"]) if os.environ.get("DEDP_FUZZ_EXAMPLES") else None
 SEED = int(os.environ["DEDP_FUZZ_SEED"]) if os.environ.get("DEDP_FUZZ_SEED") else None
-#: a seed import takes at most 1.5 s here; 20 s is a hang, not a slow machine
-DEADLINE_S = float(os.environ.get("DEDP_FUZZ_DEADLINE_S", "20"))
+#: a seed import takes at most 1.5 s here; a legitimate mutant (flows run to their
+#: own end of 90,000 s once the .sumocfg's end is gone: 50,000 vehicles) took 17 s on
+#: a busy machine; 60 s is a hang
+DEADLINE_S = float(os.environ.get("DEDP_FUZZ_DEADLINE_S", "60"))
 #: the seeds' imports grow the RSS by at most ~10 MiB; three mutations can multiply
 #: the input a few times, nothing legitimate comes near this
 MEMORY_MB = float(os.environ.get("DEDP_FUZZ_MEMORY_MB", "256"))
@@ -537,6 +539,21 @@ def fuzz(target: Target, examples: int) -> Tally:
 # --------------------------------------------------------------------------- tests
 
 
+def _where_it_ran() -> dict:
+    """``machine`` and ``commit`` as every benchmark of tools/ records them."""
+    import importlib.util
+    import platform
+
+    spec = importlib.util.spec_from_file_location("benchinfo", REPO / "tools" / "benchinfo.py")
+    if spec is None or spec.loader is None:
+        return {}
+    info = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(info)
+    machine = (f"{platform.system()} {platform.machine()}, {info.cpu_name()}, {os.cpu_count()} CPUs, "
+               f"Python {platform.python_version()}")
+    return {"machine": machine, "commit": info.commit()}
+
+
 @pytest.fixture(scope="module", autouse=True)
 def report():
     t0 = time.perf_counter()
@@ -545,7 +562,7 @@ def report():
         return
     total = {k: sum(getattr(t, k) for t in SUMMARY.values())
              for k in ("inputs", "crashes", "hangs", "memory_failures", "message_failures")}
-    doc = {"format": "dedp-sumo-fuzz", "version": 1, "examples_per_target": EXAMPLES or "ci", "seed": SEED,
+    doc = {"format": "dedp-sumo-fuzz", "version": 1, **_where_it_ran(), "examples_per_target": EXAMPLES or "ci", "seed": SEED,
            "deadline_s": DEADLINE_S, "memory_mb": MEMORY_MB,
            "memory": "peak RSS growth (VmHWM reset)" if RESET_RSS else "tracemalloc peak", **total, "wall_s": round(time.perf_counter() - t0, 1),
            "targets": {k: {**v.__dict__, "max_s": round(v.max_s, 3), "max_peak_mb": round(v.max_peak_mb, 1),
