@@ -102,3 +102,46 @@ def test_convergence_epoch_definition():
     assert convergence_epoch([0.0, 9.0, 11.0, 9.5, 10.0, 10.4], ses=[1.0] * 6) == 1
     # evaluated every 5 epochs: reported in epochs
     assert convergence_epoch([0.0, 6.0, 10.0, 10.0, 10.0], epochs=[0, 5, 10, 15, 20]) == 10
+
+
+@pytest.mark.sumo
+def test_sumo_scores_every_method_on_the_same_seeds_locally_and_on_ray(tmp_path, sumo_home):
+    """SynthTown: each method's learned policy is replayed in SUMO; its table score is
+    validate's score of that RUN_DIR, and Ray gives the local pool's numbers."""
+    out = tmp_path / "st"
+    assert main(["benchmark", str(REPO / "networks" / "synthtown"), "--methods", "ep,pg", "--seeds", "1", "--epochs", "1",
+                 "--eval-every", "1", "--eval-runs", "2", "--final-runs", "4", "--no-ep-value", "--sumo-runs", "2",
+                 "--workers", "2", "--no-progress", "-o", str(out)]) == 0
+    table = json.loads((out / "table.json").read_text())
+    report = json.loads((out / "sumo" / "report.json").read_text())
+    assert report["seeds"] == [0, 1] and set(report["policies"]) == {"original", "dedp", "pg"}
+    assert table["sumo"]["metric"] == "score" and not table["sumo"]["failed"]
+    assert table["methods"]["ep"]["sumo_score"] == pytest.approx(report["policies"]["dedp"]["score"], rel=1e-12)
+    assert table["methods"]["pg"]["sumo_score"] == pytest.approx(report["policies"]["pg"]["score"], rel=1e-12)
+    # a Charypar-Nagel day score per agent: SynthTown's own schedule scores about 125
+    for name in ("ep", "pg"):
+        assert 60 < table["methods"][name]["sumo_score"] < 200
+        lo, hi = table["methods"][name]["sumo_score_ci95"]
+        assert lo <= table["methods"][name]["sumo_score"] <= hi
+    # pg replays its own routes file, not ep's
+    assert (out / "replay" / "pg" / "routes.rou.xml").read_bytes() != (out / "replay" / "ep" / "routes.rou.xml").read_bytes()
+    assert "SUMO reference `original`" in (out / "table.md").read_text()
+
+    from dedp_sumo.commands.benchmark import SumoScoring, sumo_scores
+
+    pytest.importorskip("ray")
+    dirs = {n: out / "replay" / n for n in ("ep", "pg")}
+    on_ray = sumo_scores(dirs, tmp_path / "ray", SumoScoring(runs=2, workers=2, backend="ray"), progress=False)
+    assert on_ray["backend"] == "ray"
+    assert on_ray["scores"] == {n: table["methods"][n]["sumo_score"] for n in ("ep", "pg")}
+    strip = lambda doc: {(r["policy"], r["seed"]): {k: v for k, v in r["metrics"].items() if k != "wall_s"} for r in doc["per_run"]}
+    assert strip(json.loads((tmp_path / "ray" / "report.json").read_text())) == strip(report)
+
+
+def test_sumo_runs_on_a_model_sumo_cannot_replay_is_a_config_error(tmp_path, capsys):
+    model_file = tmp_path / "m.json"
+    save_model(signal_model(n_a=3, n_b=2, steps=5), model_file)
+    assert main(["benchmark", str(model_file), "--sumo-runs", "2", "--no-progress", "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("ConfigError: ") and "--sumo-runs 0" in err and len(err.splitlines()) == 1
+    assert not (tmp_path / "o" / "table.json").exists()

@@ -56,6 +56,52 @@ def test_sampler_conserves_population_and_respects_bounds():
     assert torch.all(res.departed[:, 0] == N - x[:, -1, origin])
 
 
+def _resolve_by_scan(sampler: Sampler, x: torch.Tensor, n: torch.Tensor) -> torch.Tensor:
+    """Step 5 as the oracle states it: rescan all locations each round, take the
+    lowest overflowing one, send back uniformly chosen arrivals."""
+    nl = [int(v) for v in n.tolist()]
+    new = [int(v) for v in x.tolist()]
+    for v, c in enumerate(nl):
+        new[sampler.src_l[v]] -= c
+        new[sampler.dst_l[v]] += c
+    while True:
+        over = [j for j in range(sampler.cm.M) if new[j] > sampler.K_l[j]]
+        if not over:
+            return torch.as_tensor(nl, dtype=n.dtype)
+        j = over[0]
+        labels = [v for v in sampler.in_ev[j] if nl[v] > 0 for _ in range(nl[v])]
+        for k in torch.randperm(len(labels), generator=sampler.gen)[: new[j] - sampler.K_l[j]].tolist():
+            nl[labels[k]] -= 1
+            new[j] -= 1
+            new[sampler.src_l[labels[k]]] += 1
+
+
+def test_bound_resolution_equals_the_plain_scan_draw_for_draw():
+    """The heap-ordered resolution makes the same choices, with the same random
+    numbers, as rescanning every location each round (cascades included)."""
+    cm, eng, cmap = setup(congested_model(), dtype=torch.float32)
+    fast, slow = Sampler(cm, eng, torch.Generator().manual_seed(5)), Sampler(cm, eng, torch.Generator().manual_seed(5))
+    res = sample_trajectories(cm, eng, BatchedTablePolicy(TablePolicy(cmap)), runs=64, seed=2, keep=True)
+    gen = torch.Generator().manual_seed(9)
+    checked = 0
+    for r in range(res.counts.shape[0]):
+        for t in range(res.counts.shape[1]):
+            x = res.counts[r, t]
+            # proposals that overflow: every source sends a random part of what it has
+            n = torch.zeros(cm.E)
+            left = x.clone()
+            for v in torch.randperm(cm.E, generator=gen).tolist():
+                k = int(torch.randint(0, int(left[cm.src[v]]) + 1, (1,), generator=gen))
+                n[v] = k
+                left[cm.src[v]] -= k
+            a, b = fast._resolve(x, n), _resolve_by_scan(slow, x, n)
+            assert torch.equal(a, b), (r, t)
+            after = x.clone().index_add_(0, cm.src, -a).index_add_(0, cm.dst, a)
+            assert torch.all(after <= cm.K.to(after.dtype)) and torch.all(after >= 0)
+            checked += bool((x.clone().index_add_(0, cm.src, -n).index_add_(0, cm.dst, n) > cm.K.to(x.dtype)).any())
+    assert checked > 50  # the draws did overflow: the resolution was exercised
+
+
 def test_batched_table_policy_equals_per_run_calls():
     cm, eng, cmap = setup(signal_model(n_a=10, n_b=5, steps=10))
     pol = TablePolicy(cmap)

@@ -30,7 +30,8 @@ a bucket of ``n`` locations with ``S`` states costs: for the full kernel two
 + two products of count and log-probability + their sum + exp: ~6 flops per entry,
 exp counted as one) and applied as a batched mat-vec (2 flops): 8 flops per entry and
 matrix; for a binomial (facility) bucket ``n * S`` pmf entries at ~12 flops; and for
-every event into a link its acceptance table ``[S or G, S_link]`` at ~5 flops per
+every event into a link its acceptance lookups (one per own count, or per grid point
+of a binomial bucket, in the links' prefix sums; see ``step_flops``) at ~5 flops per
 entry.  Times 3 for the forward pass, the backward's in-graph recompute and the
 backward pass::
 
@@ -83,14 +84,22 @@ PASSES = 3  # forward + in-graph recompute + backward
 
 
 def step_flops(cm, index) -> tuple[float, int]:
-    """(kernel flops of one step, acceptance-table entries of one step)."""
+    """(kernel flops of one step, acceptance-table entries of one step).
+
+    Acceptance entries: with the prefix-sum acceptance (``index.accept_impl ==
+    "prefix"``) one lookup per (event into a link, own count or grid point) plus the
+    two prefix tables of every link (``2 * links * S_link``); with the dense sum, every
+    such pair times the link support ``S_link``."""
     f = 0.0
     accept = 0
+    prefix = getattr(index, "accept_impl", "dense") == "prefix"
     for b, tl in zip(cm.buckets, index.to_link):
         n = b.stop - b.start
         f += 2 * FLOPS_PER_ENTRY * n * b.size ** 2 if b.family == "exact" else FLOPS_PER_PMF_ENTRY * n * b.size
         g = len(index.accept_grid[b.size][0]) if b.family == "binomial" and b.size in index.accept_grid else b.size
-        accept += int(tl.numel()) * g * index.link_size
+        accept += int(tl.numel()) * g * (1 if prefix else index.link_size)
+    if prefix:
+        accept += 2 * int(index.link_rows.numel()) * index.link_size
     return f + FLOPS_PER_ACCEPT_ENTRY * accept, accept
 
 
@@ -192,7 +201,7 @@ def child(model_path: str, steps: int | None, epochs: int, threads: int, profile
         "events": s["events"], "diverges": s["diverges"], "steps": cm.H, "time_points": cm.H + 1, "step_s": cm.dt,
         "buckets": [[b.size, b.stop - b.start] for b in cm.buckets], "sum_n_S2": nS2,
         "kernel_entries": cm.kernel_entries, "acceptance_entries": accept,
-        "families": [b.family for b in cm.buckets],
+        "families": [b.family for b in cm.buckets], "acceptance": opt.engine.index.accept_impl,
         "epoch_s": round(epoch_s, 3), "epoch_s_all": [round(x, 3) for x in times],
         "warmup_s": round(warmup_s, 3), "refresh_s": round(refresh_s, 3),
         "compile_s_est": round(max(0.0, warmup_s - refresh_s - epoch_s), 3),
@@ -430,7 +439,9 @@ def main(argv=None) -> int:
     old = json.loads(a.out.read_text()) if a.merge and a.out.is_file() else None
     doc = {
         "figure": "ep_epoch", "machine": _machine(a.threads), "commit": commit(),
-        "config": "OptimizeConfig() defaults: table policy, adam, EP with ep_refresh=10, ep_sweeps=2, float32, cpu",
+        "config": "OptimizeConfig() defaults: table policy, adam, EP with ep_refresh=10, ep_sweeps=2, float32, cpu; "
+                  "compiled step core (activation_memory_budget=0, no wrapper asserts), prefix-sum acceptance, "
+                  "bucket ladder 4, 6, 8, 12, 16, ... for full kernels",
         "flops_formula": f"{PASSES} * H * (sum_exact 2 * {FLOPS_PER_ENTRY} * n S^2 + sum_binomial {FLOPS_PER_PMF_ENTRY} * n S + {FLOPS_PER_ACCEPT_ENTRY} * acceptance entries)",
         "matmul_gflops": matmul_gflops(a.threads),
         "matmul_gflops_by_threads": {str(t): matmul_gflops(t) for t in sorted({1, os.cpu_count() or 1})},

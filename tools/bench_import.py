@@ -37,7 +37,9 @@ def timed(fn, key):
             spent[key] += time.perf_counter() - t
     return wrapper
 S.build_model = timed(S.build_model, "build_model_s")  # model assembly (dedp_sumo.model.build)
-S._DemandReader.plans = timed(S._DemandReader.plans, "routing_s")  # trip routing + route checks
+# the demand reader streams (plans is a generator), so time the routing itself
+S.Router.tree = timed(S.Router.tree, "routing_s")  # shortest-path trees of the trips' origins
+S.Router.path = timed(S.Router.path, "routing_s")
 t0 = time.perf_counter()
 m = S.import_sumo(Path(sys.argv[1]), [Path(sys.argv[2])])
 dt = time.perf_counter() - t0
@@ -68,8 +70,9 @@ def run(grid: int, trips: int, repeats: int) -> list[dict]:
             out.append({
                 "figure": "import_sumo", "edges": r["edges"], "trips": n_trips, "agents": r["agents"], "signals": r["signals"],
                 "events": r["events"], "import_s": round(r["import_s"], 3), "peak_rss_mb": round(r["peak_rss_mb"], 1),
-                "routing_s": round(r["routing_s"], 3), "build_model_s": round(r["build_model_s"], 3),
-                "read_s": round(r["import_s"] - r["routing_s"] - r["build_model_s"], 3),
+                # build_model pulls the streamed plans, so its time includes the routing
+                "routing_s": round(r["routing_s"], 3), "build_model_s": round(r["build_model_s"] - r["routing_s"], 3),
+                "read_s": round(r["import_s"] - r["build_model_s"], 3),
                 "net_mb": round(net.stat().st_size / 2**20, 2), "machine": _machine(), "commit": commit(),
             })
         return out

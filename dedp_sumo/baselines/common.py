@@ -33,6 +33,7 @@ from torch import nn
 from dedp_sumo.env import DedpTask
 from dedp_sumo.inference.ep import forward_messages
 from dedp_sumo.inference.kernel import StepControls
+from dedp_sumo.optim.policies import mlp
 from dedp_sumo.simulate.sampler import SampleResult, Sampler, sample_trajectories
 
 #: features [B, obs_dim] -> actions [B, act_dim] in [-1, 1]
@@ -45,16 +46,7 @@ class PolicyNet(nn.Module):
 
     def __init__(self, n_in: int, n_out: int, hidden: int = 64, layers: int = 4, dtype=torch.float32):
         super().__init__()
-        mods: list[nn.Module] = []
-        d = n_in
-        for _ in range(layers - 1):
-            mods += [nn.Linear(d, hidden), nn.Tanh()]
-            d = hidden
-        last = nn.Linear(d, n_out)
-        nn.init.zeros_(last.weight)
-        nn.init.zeros_(last.bias)
-        mods.append(last)
-        self.body = nn.Sequential(*mods).to(dtype)
+        self.body = mlp(n_in, n_out, hidden, layers).to(dtype)
 
     def pre(self, feats: torch.Tensor) -> torch.Tensor:
         return self.body(feats)

@@ -20,8 +20,12 @@ DIR receives (each written atomically):
 * ``distribution.png``: individuals at home, at work and on roads over the day under
   each learned policy (the paper's Fig. 6);
 * ``replay/NAME/``: a RUN_DIR per method (seed 0's policy) with ``signals.add.xml``
-  / ``routes.rou.xml`` (:func:`write_replay_dir`), for ``validate`` to replay in SUMO.
-  ``sumo_score`` stays null until a ``sumo_score`` hook is passed to :func:`benchmark`.
+  / ``routes.rou.xml`` (:func:`write_replay_dir`);
+* ``sumo/``: ``validate``'s report of those RUN_DIRs replayed in SUMO
+  (:func:`sumo_scores`), every method and the scenario's ``original`` on the same
+  seeds.  ``sumo_score`` is SUMO's mean Charypar-Nagel score per agent where the
+  scenario has activity plans, else the model's reward per agent on SUMO's counts.
+  The runs go to local processes or to Ray (``--backend ray``), with the same results.
 """
 from __future__ import annotations
 
@@ -43,6 +47,7 @@ from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError, InputError
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.io import load_model
+from dedp_sumo.commands.validate import DEFAULT_TIMEOUT_S
 
 if TYPE_CHECKING:  # the learners (stable-baselines3, gymnasium) load only when a benchmark runs
     from dedp_sumo.baselines.common import TrainResult
@@ -72,6 +77,27 @@ class BenchmarkConfig:
             raise ConfigError("--seeds and --epochs must be at least 1")
         if self.eval_runs < 2 or self.final_runs < 2:
             raise ConfigError("--eval-runs and --final-runs must be at least 2 (a standard error needs two runs)")
+
+
+@dataclass(frozen=True)
+class SumoScoring:
+    """How each method's learned policy is replayed in SUMO (``validate``'s machinery)."""
+
+    runs: int = 5
+    seed: int = 0
+    workers: int | None = None
+    backend: str = "local"
+    ray_address: str | None = None
+    timeout_s: float = DEFAULT_TIMEOUT_S
+    end_s: float | None = None
+    #: replayed beside the methods as the reference row (the scenario's own schedule)
+    baselines: tuple[str, ...] = ("original",)
+
+    def validate(self) -> None:
+        if self.runs < 1:
+            raise ConfigError(f"--sumo-runs {self.runs}: give at least one seed, or 0 to skip SUMO")
+        if self.backend not in ("local", "ray"):
+            raise ConfigError(f"--backend {self.backend}: choose local or ray")
 
 
 @dataclass
@@ -114,7 +140,8 @@ def resolve_scenario(scenario: Path, out_dir: Path, sample_factor: float | None 
     network + plans, or one .sumocfg), into ``out_dir/model.json.gz``."""
     from dedp_sumo.commands.import_network import import_network
 
-    scenario = Path(scenario)
+    # absolute: the model records its sources, and the SUMO replay finds them from anywhere
+    scenario = Path(scenario).resolve()
     if scenario.is_file():
         if scenario.name.endswith((".json", ".json.gz")):
             return load_model(scenario), scenario
@@ -247,6 +274,77 @@ def _replay(method, name: str, model: Model, model_file: str, task: DedpTask, sa
                      mean_counts=mean_counts, controls=task.control_kinds)
 
 
+# ----------------------------------------------------------------------------- SUMO scores
+def replayable(model: Model) -> bool:
+    """Whether the model names a scenario SUMO can run: a .sumocfg, or MATSim network + plans."""
+    return bool(model.sumo_config) or (model.source_format == "matsim" and len(model.source_files) >= 2)
+
+
+def check_replayable(model: Model, model_file: Path, sumo: SumoScoring) -> None:
+    """Raise ConfigError (with the fix) when SUMO cannot replay the model, or Ray is missing."""
+    from dedp_sumo.replay.scenario import _resolve, scenario_for_model
+
+    fix = "or pass --sumo-runs 0 to benchmark in the model only"
+    if not replayable(model):
+        raise ConfigError(f"{model_file}: the model names no SUMO scenario nor MATSim network and plans, so SUMO cannot "
+                          f"score it; import it from a .sumocfg or MATSim files, {fix}")
+    if model.sumo_config:
+        try:
+            scenario_for_model(model, model_file, model_file.parent)
+        except ConfigError as e:
+            raise ConfigError(f"{e}; {fix}") from None
+    else:  # validate converts MATSim to SUMO later; its sources must be there
+        bases = (model_file.parent, *model_file.parent.parents)
+        missing = [f for f in model.source_files[:2] if _resolve(f, *bases) is None]
+        if missing:
+            raise ConfigError(f"{model_file}: its MATSim source '{missing[0]}' is not found (paths are relative to where "
+                              f"import-network ran); run benchmark from there, {fix}")
+    if sumo.backend == "ray":
+        from dedp_sumo.replay.ray_backend import import_ray, probe_address
+
+        import_ray()
+        if sumo.ray_address:
+            probe_address(sumo.ray_address)
+
+
+def sumo_scores(replay_dirs: dict[str, Path], report_dir: Path, sumo: SumoScoring, *, progress: bool = True) -> dict:
+    """Replay every method's RUN_DIR in SUMO on the same seeds, beside ``sumo.baselines``,
+    with ``validate`` (one report in ``report_dir``), and read each method's score.
+
+    Returns ``{"metric", "scores": {method: value}, "policies": {name: metrics}, ...}``;
+    a method whose runs all failed scores None (its reason is in the report)."""
+    from dedp_sumo.commands.validate import dedp_plan, validate
+    from dedp_sumo.replay.scenario import load_run
+
+    if not replay_dirs:
+        raise ConfigError("no replay RUN_DIRs to score in SUMO")
+    lead = "ep" if "ep" in replay_dirs else next(iter(replay_dirs))
+    # validate calls RUN_DIR's own policy "dedp"; the other methods ride along under their names
+    extra = [replace(dedp_plan(load_run(d)), policy=name) for name, d in replay_dirs.items() if name != lead]
+    res = validate(replay_dirs[lead], report_dir, runs=sumo.runs, seed=sumo.seed, baselines=sumo.baselines,
+                   workers=sumo.workers, timeout_s=sumo.timeout_s, end_s=sumo.end_s, backend=sumo.backend,
+                   ray_address=sumo.ray_address, progress=progress, extra_plans=extra)
+    rep = res.report
+    metric = "score" if rep["scenario"]["has_plans"] else "reward"
+    keep = ("delay_s", "travel_time_s", "waiting_time_s", "arrived", "never_inserted", "score", "reward")
+    policies = {}
+    for pol, entry in rep["policies"].items():
+        name = lead if pol == "dedp" else pol
+        policies[name] = {**{k: entry.get(k) for k in keep}, "interval95": {k: entry.get("interval95", {}).get(k) for k in keep},
+                          "runs_ok": entry.get("runs_ok"), "runs_failed": entry.get("runs_failed")}
+    return {
+        "metric": metric,
+        "scores": {name: policies[name][metric] for name in replay_dirs if name in policies},
+        "policies": policies,
+        "runs": sumo.runs,
+        "seeds": rep["seeds"],
+        "backend": sumo.backend,
+        "fidelity_r2": rep["fidelity"].get("r2"),
+        "failed": rep["failed"],
+        "report": str(report_dir / "report.json"),
+    }
+
+
 # ----------------------------------------------------------------------------- benchmark
 def _run_one(model: Model, model_file: str, task: DedpTask, config: BenchmarkConfig, name: str, seed: int, out_dir: Path,
              tick: Callable[[TrainResult, int], None] | None = None) -> MethodRun:
@@ -284,20 +382,25 @@ def _worker(model_file: str, config: BenchmarkConfig, name: str, seed: int, out_
 
 
 def benchmark(scenario: Path, out_dir: Path, config: BenchmarkConfig = BenchmarkConfig(), *, sample_factor: float | None = None,
-              progress: bool = True, jobs: int = 1,
-              sumo_score: Callable[[dict[str, Path]], dict[str, float]] | None = None) -> BenchmarkResult:
+              progress: bool = True, jobs: int = 1, sumo: SumoScoring | None = None) -> BenchmarkResult:
     """Train every method for every seed, evaluate, and write DIR (see the module doc).
 
     ``jobs > 1`` runs the (method, seed) pairs in that many processes; the results
-    are the same as with one (every pair is seeded on its own).  ``sumo_score``, when
-    given, receives ``{method: replay RUN_DIR}`` and returns ``{method: score}`` (the
-    SUMO validation hook); the table's ``sumo_score`` is null without it."""
+    are the same as with one (every pair is seeded on its own).  ``sumo``, when
+    given, replays every method's seed-0 policy in SUMO (:func:`sumo_scores`); the
+    table's ``sumo_score`` is null without it."""
     config.validate()
     if jobs < 1:
         raise ConfigError("--jobs must be at least 1")
+    if sumo is not None:
+        sumo.validate()
+        if not config.replay:
+            raise ConfigError("--no-replay leaves SUMO nothing to replay; drop it, or pass --sumo-runs 0")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     model, model_file = resolve_scenario(scenario, out_dir, sample_factor)
+    if sumo is not None:  # fail now, not after hours of training, when SUMO cannot replay the model
+        check_replayable(model, Path(model_file), sumo)
     from dedp_sumo.env import DedpTask
 
     torch.set_num_threads(1)  # small tensors: threads only contend (see conftest / Engine)
@@ -347,16 +450,19 @@ def benchmark(scenario: Path, out_dir: Path, config: BenchmarkConfig = Benchmark
         bar.close()
     runs = {name: [done[(name, seed)] for seed in range(config.seeds)] for name in config.methods}
     replay_dirs = {name: rs[0].replay_dir for name, rs in runs.items() if rs[0].replay_dir is not None}
-    scores = sumo_score(replay_dirs) if sumo_score is not None else {}
-    table = _table(model, str(model_file), config, task, runs, scores)
+    sumo_doc = sumo_scores(replay_dirs, out_dir / "sumo", sumo, progress=progress) if sumo is not None else None
+    table = _table(model, str(model_file), config, task, runs, sumo_doc)
     outputs = _write_outputs(out_dir, model, task, config, runs, table)
     return BenchmarkResult(out_dir, table, outputs)
 
 
-def _table(model: Model, model_file: str, config: BenchmarkConfig, task: DedpTask, runs: dict[str, list[MethodRun]], scores: dict) -> dict:
+def _table(model: Model, model_file: str, config: BenchmarkConfig, task: DedpTask, runs: dict[str, list[MethodRun]],
+           sumo_doc: dict | None) -> dict:
     from dedp_sumo.baselines.common import CONVERGENCE
 
     pop = max(task.population, 1.0)
+    scores = (sumo_doc or {}).get("scores", {})
+    sumo_rows = (sumo_doc or {}).get("policies", {})
     methods = {}
     for name, rs in runs.items():
         vals = np.array([r.final_value for r in rs])
@@ -371,6 +477,8 @@ def _table(model: Model, model_file: str, config: BenchmarkConfig, task: DedpTas
             "epochs_to_converge": float(np.mean(ec)),
             "wall_s": float(np.mean([r.train.wall_s for r in rs])),
             "sumo_score": scores.get(name),
+            "sumo_score_ci95": (sumo_rows.get(name, {}).get("interval95", {}).get(sumo_doc["metric"]) if sumo_doc else None),
+            "sumo_delay_s": sumo_rows.get(name, {}).get("delay_s"),
             "trpe_per_agent_mean": float(vals.mean() / pop),
             "trpe_per_agent_std": std / pop,
             "trpe_se_mean": float(np.mean([r.final_se for r in rs])),
@@ -396,7 +504,12 @@ def _table(model: Model, model_file: str, config: BenchmarkConfig, task: DedpTas
         "wall_s": "training time per seed in seconds, evaluation excluded",
         "epoch": {"ep": "one EP evaluation + gradient step (optimize's defaults)", "pg": "one batch of 32 sampler runs + one Adam step",
                   "ac": "one batch of 8 parallel episodes with DDPG updates", "gps": "one iLQR iteration on the fluid model + one supervised fit"},
-        "sumo_score": "null until validate replays replay/NAME (the hook: benchmark(..., sumo_score=...))",
+        "sumo_score": (("not measured (--sumo-runs 0, or the model names no SUMO or MATSim scenario)") if sumo_doc is None else
+                       (f"SUMO's mean {'Charypar-Nagel score per agent (activity plans replayed as stops)' if sumo_doc['metric'] == 'score' else 'model reward per agent on the counts SUMO measured'}"
+                        f" of seed 0's learned policy (replay/NAME), over SUMO seeds {sumo_doc['seeds']} ({sumo_doc['backend']} backend); "
+                        "sumo_score_ci95 is its 95% interval over those seeds; sumo_delay_s the average delay "
+                        "(timeLoss + departDelay); the full report is sumo/report.md")),
+        "sumo": sumo_doc,
         "trpe_local": "GPS only: the same evaluation of iLQR's time-varying local controller (a diagnosis, not a global policy)",
         "config": {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(config).items()},
         "methods": methods,
@@ -447,13 +560,25 @@ def _markdown(table: dict) -> str:
     n = table["model"]["agents"]
     lines = [f"# Benchmark: {table['scenario']} ({table['model']['locations']} locations, {n} individuals, "
              f"{table['model']['steps']} steps), {table['seeds']} seeds x {table['epochs']} epochs", "",
-             "| method | TRPE (mean +- sd over seeds) | per individual | MC s.e. | EP-model value | epochs to converge | wall s / seed | SUMO score |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|"]
+             "| method | TRPE (mean +- sd over seeds) | per individual | MC s.e. | EP-model value | epochs to converge | wall s / seed | SUMO score | SUMO delay s |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for name, m in table["methods"].items():
         epv = "-" if m["trpe_ep_mean"] is None else f"{m['trpe_ep_mean']:.1f}"
         sumo = "-" if m["sumo_score"] is None else f"{m['sumo_score']:.3f}"
+        ci = m.get("sumo_score_ci95")
+        if m["sumo_score"] is not None and ci and ci[0] is not None:
+            sumo += f" [{ci[0]:.3f}, {ci[1]:.3f}]"
+        delay = "-" if m.get("sumo_delay_s") is None else f"{m['sumo_delay_s']:.1f}"
         lines.append(f"| {m['label']} | {m['trpe_mean']:.1f} +- {m['trpe_std']:.1f} | {m['trpe_per_agent_mean']:.3f} +- {m['trpe_per_agent_std']:.3f} "
-                     f"| {m['trpe_se_mean']:.1f} | {epv} | {m['epochs_to_converge']:.1f} | {m['wall_s']:.0f} | {sumo} |")
+                     f"| {m['trpe_se_mean']:.1f} | {epv} | {m['epochs_to_converge']:.1f} | {m['wall_s']:.0f} | {sumo} | {delay} |")
+    sumo_doc = table.get("sumo")
+    if sumo_doc:
+        for ref, row in sumo_doc["policies"].items():
+            if ref not in table["methods"] and row.get(sumo_doc["metric"]) is not None:
+                lines += ["", f"SUMO reference `{ref}` (the scenario's own schedule, same seeds): score {row[sumo_doc['metric']]:.3f}, "
+                              f"delay {row['delay_s']:.1f} s."]
+        for f in sumo_doc.get("failed") or []:
+            lines += ["", f"SUMO run failed: {f['policy']} seed {f['seed']}: {f['reason']}"]
     local = {n: m for n, m in table["methods"].items() if "trpe_local_mean" in m}
     for n, m in local.items():
         lines += ["", f"GPS's iLQR local controller (time-varying, not a global policy; a diagnosis of the supervised fit): "
@@ -465,10 +590,9 @@ def _markdown(table: dict) -> str:
 
 
 def _plot_curves(path: Path, model: Model, task: DedpTask, runs: dict) -> None:
-    import matplotlib
+    from dedp_sumo.plotting import pyplot, save_png
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     pop = max(task.population, 1.0)
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -483,17 +607,13 @@ def _plot_curves(path: Path, model: Model, task: DedpTask, runs: dict) -> None:
     ax.set_title(f"{model.name}: value per epoch (mean +- sd over {len(next(iter(runs.values())))} seeds)")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    with atomic_write(path, "wb") as fh:
-        fig.savefig(fh, format="png", dpi=100)
-    plt.close(fig)
+    save_png(fig, path)
 
 
 def _plot_distribution(path: Path, model: Model, runs: dict) -> None:
-    import matplotlib
+    from dedp_sumo.plotting import pyplot, save_png
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     groups = location_groups(model)
     n = len(runs)
@@ -509,10 +629,7 @@ def _plot_distribution(path: Path, model: Model, runs: dict) -> None:
     axes[0][0].set_ylabel("individuals (Monte Carlo mean)")
     axes[0][-1].legend(fontsize=8)
     fig.suptitle(f"{model.name}: where people are under each learned policy")
-    fig.tight_layout()
-    with atomic_write(path, "wb") as fh:
-        fig.savefig(fh, format="png", dpi=100)
-    plt.close(fig)
+    save_png(fig, path)
 
 
 # ----------------------------------------------------------------------------- CLI
@@ -529,9 +646,28 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-ep-value", action="store_true", help="skip the EP forward-pass value of each final policy")
     p.add_argument("--no-replay", action="store_true", help="do not write replay/NAME RUN_DIRs")
     p.add_argument("--jobs", type=int, default=1, help="processes running (method, seed) pairs in parallel (same results)")
+    p.add_argument("--sumo-runs", type=int, default=None,
+                   help="SUMO seeds per method for sumo_score (default 5 when the model has a SUMO or MATSim scenario; 0: skip SUMO)")
+    p.add_argument("--sumo-seed", type=int, default=0, help="first SUMO seed")
+    p.add_argument("--sumo-end", type=float, default=None, help="simulate only until this time (s), for quick checks")
+    p.add_argument("--sumo-timeout", type=float, default=DEFAULT_TIMEOUT_S, help="seconds before a SUMO run counts as hung")
+    p.add_argument("--workers", type=int, default=None, help="parallel SUMO runs (default: CPU count)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local",
+                   help="where the SUMO runs execute: local processes (default) or Ray tasks (pip install 'dedp-sumo[ray]')")
+    p.add_argument("--ray-address", default=None, metavar="ADDRESS",
+                   help="with --backend ray: an existing cluster (ray://HEAD:10001, HEAD:6379 or auto); default: a local Ray")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("-o", "--output", type=Path, required=True, help="DIR for table.json, table.md, curves.png, distribution.png")
     p.set_defaults(run=_run)
+
+
+def _scenario_replayable(scenario: Path, sample_factor: float | None) -> bool:
+    """Whether the SCENARIO argument leads to a model SUMO can replay (cheap: a folder
+    or source file always does; a model file is read)."""
+    scenario = Path(scenario)
+    if scenario.is_dir() or (scenario.is_file() and not scenario.name.endswith((".json", ".json.gz"))):
+        return True
+    return scenario.is_file() and replayable(load_model(scenario))
 
 
 def _run(args) -> int:
@@ -541,10 +677,25 @@ def _run(args) -> int:
         controls=tuple(c.strip() for c in args.controls.split(",") if c.strip()) if args.controls else None,
         ep_value=not args.no_ep_value, replay=not args.no_replay,
     )
+    if args.ray_address and args.backend != "ray":
+        raise ConfigError(f"--ray-address {args.ray_address}: needs --backend ray")
+    if args.sumo_runs and args.no_replay:
+        raise ConfigError("--no-replay leaves SUMO nothing to replay; drop it, or pass --sumo-runs 0")
+    runs = 0 if args.no_replay else args.sumo_runs
+    if runs is None:  # SUMO by default, where there is a scenario to replay
+        runs = 5 if _scenario_replayable(args.scenario, args.sample_factor) else 0
+        if runs == 0:
+            print(f"{args.scenario}: no SUMO or MATSim scenario behind it; sumo_score stays null (import it from one to score in SUMO)",
+                  file=sys.stderr)
+    sumo = None if runs == 0 else SumoScoring(
+        runs=runs, seed=args.sumo_seed, workers=args.workers, backend=args.backend, ray_address=args.ray_address,
+        timeout_s=args.sumo_timeout, end_s=args.sumo_end)
     t0 = time.perf_counter()
-    res = benchmark(args.scenario, args.output, cfg, sample_factor=args.sample_factor, progress=not args.no_progress, jobs=args.jobs)
+    res = benchmark(args.scenario, args.output, cfg, sample_factor=args.sample_factor, progress=not args.no_progress, jobs=args.jobs,
+                    sumo=sumo)
     for name, m in res.table["methods"].items():
         print(f"{name}: trpe {m['trpe_mean']:.2f} +- {m['trpe_std']:.2f} ({m['trpe_per_agent_mean']:.3f} per individual), "
-              f"converged in {m['epochs_to_converge']:.1f} epochs, {m['wall_s']:.1f} s per seed")
+              f"converged in {m['epochs_to_converge']:.1f} epochs, {m['wall_s']:.1f} s per seed"
+              + ("" if m["sumo_score"] is None else f", SUMO score {m['sumo_score']:.3f}"))
     print(f"{res.out_dir}: wrote {', '.join(res.outputs)} in {time.perf_counter() - t0:.0f} s")
     return 0

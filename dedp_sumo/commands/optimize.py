@@ -221,10 +221,9 @@ def _id_map(model_file: str, model) -> dict[str, str] | None:
 
 
 def _plot_training(opt: EPOptimizer, path: Path) -> None:
-    import matplotlib
+    from dedp_sumo.plotting import pyplot, save_png
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ep = [h["epoch"] for h in opt.history]
@@ -234,10 +233,7 @@ def _plot_training(opt: EPOptimizer, path: Path) -> None:
     ax.set_ylabel("total reward per episode, per agent")
     ax.set_title(f"EP optimizer: {opt.model.name}")
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    with atomic_write(path, "wb") as fh:
-        fig.savefig(fh, format="png", dpi=100)
-    plt.close(fig)
+    save_png(fig, path)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

@@ -110,15 +110,30 @@ def support_sizes(model: Model) -> np.ndarray:
 BINOMIAL_FACILITY_STATES = 32
 
 
-def _bucket_sizes(K: np.ndarray) -> np.ndarray:
-    """Round supports up to the next power of two (at least 4) to form buckets."""
-    s = np.maximum(4, 2 ** np.ceil(np.log2(K + 1))).astype(np.int64)
-    return s
+def _bucket_sizes(K: np.ndarray, ladder: str = "pow2") -> np.ndarray:
+    """Round supports up to form buckets: to the next power of two (``"pow2"``), or to
+    the next of 4, 6, 8, 12, 16, 24, ... (``"pow1.5"``, powers of two and 3/4 of them;
+    at least 4 either way).  Padded states carry no probability, so the ladder changes
+    only the work: a full kernel costs S^2 entries, and the finer ladder cuts the
+    padding of the Berlin-size links' kernels from 1.9x to 1.2x their K^2."""
+    x = np.asarray(K, dtype=np.int64) + 1
+    p = (2 ** np.ceil(np.log2(np.maximum(x, 1)))).astype(np.int64)
+    if ladder == "pow1.5":
+        p = np.where((x <= 3 * p // 4) & (p % 4 == 0), 3 * p // 4, p)
+    elif ladder != "pow2":
+        raise ValueError(f"bucket ladder {ladder!r}: choose pow2 or pow1.5")
+    return np.maximum(4, p)
+
+
+#: the default bucket ladder (see _bucket_sizes)
+BUCKET_LADDER = "pow1.5"
 
 
 def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.float32,
-                  binomial_facility_states: int | None = BINOMIAL_FACILITY_STATES) -> CompiledModel:
-    """``binomial_facility_states``: facilities with at least this many states carry a
+                  binomial_facility_states: int | None = BINOMIAL_FACILITY_STATES,
+                  bucket_ladder: str | None = None) -> CompiledModel:
+    """``binomial_facility_states``: facilities whose support, rounded up to a power of
+    two, has at least this many states carry a
     Binomial(K, m / K) marginal instead of a free one (``None``: every location exact).
 
     A facility's rates are linear in its count (each occupant leaves on its own), so
@@ -131,9 +146,13 @@ def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.
     dev = torch.device(device)
     M = len(model.locations)
     K = support_sizes(model)
-    sizes = _bucket_sizes(K)
+    pow2 = _bucket_sizes(K, "pow2")
     is_fac = np.array([not l.is_link for l in model.locations])
-    binom = is_fac & (sizes >= binomial_facility_states) if binomial_facility_states is not None else np.zeros(M, bool)
+    binom = is_fac & (pow2 >= binomial_facility_states) if binomial_facility_states is not None else np.zeros(M, bool)
+    # the ladder applies to the full kernels (S^2 entries) only: a binomial bucket costs
+    # O(S), and its acceptance grid spans its padded support, so keeping those on
+    # powers of two keeps every number of the power-of-two layout
+    sizes = np.where(binom, pow2, _bucket_sizes(K, bucket_ladder or BUCKET_LADDER))
     order = np.lexsort((np.arange(M), binom, sizes))
     position = np.empty(M, dtype=np.int64)
     position[order] = np.arange(M)

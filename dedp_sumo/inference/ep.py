@@ -70,8 +70,17 @@ def _want_compile(cm: CompiledModel, compile: bool | None) -> bool:
     env = os.environ.get("DEDP_COMPILE")
     if env is not None:
         return env not in ("0", "false", "no")
+    # an eager step costs ~1.3 us per kernel entry (fwd + bwd, measured on the
+    # Berlin-size sweep's 1/8 and 1/4 networks: 18 s and 51 s per 1,440-step epoch),
+    # the compiled one ~0.05 us, and compiling ~40-90 s once: above ~5e6 entry-steps
+    # (an eager epoch of ~7 s) an optimisation run gains within a few epochs.  The
+    # unit-test models stay below 1e6 and run eagerly
     work = cm.kernel_entries * cm.H
-    return work > 5e7
+    return work > COMPILE_WORK
+
+
+#: kernel entries x steps above which the step core is compiled (see _want_compile)
+COMPILE_WORK = float(os.environ.get("DEDP_COMPILE_WORK", 5e6))
 
 
 class Engine:
@@ -93,6 +102,7 @@ class Engine:
             torch.set_num_threads(1)
         # one compiled graph per pass kind (grad or not, EP or mean field); dynamo keeps each
         self._compiled = _want_compile(cm, compile)
+        self._unit_betas = None
         self._fns = {"core": self._core_eager, "back": self._back_eager}
         if self._compiled:
             self._fns = {k: torch.compile(f, dynamic=False) for k, f in self._fns.items()}
@@ -133,6 +143,14 @@ class Engine:
 
     def core(self, alphas, betas, ctrl: StepControls, w):
         """One step forward: (new alphas, flows, departures, means, expected reward)."""
+        if betas is None and self._compiled:
+            # mean field is EP with beta = 1 (the view alpha * 1, renormalised: alpha to
+            # rounding); sharing the EP graph saves compiling a mean-field one, a quarter
+            # of the compile time of an EP run, whose first sweep is mean field
+            if self._unit_betas is None:
+                self._unit_betas = tuple(torch.ones(b.stop - b.start, b.size, dtype=self.cm.dtype, device=self.cm.device)
+                                         for b in self.cm.buckets)
+            betas = self._unit_betas
         return self._call("core", tuple(alphas), None if betas is None else tuple(betas), ctrl.dep_prob, ctrl.split, ctrl.green, w)
 
     def back(self, alphas, ctrl: StepControls, beta_next):
@@ -145,14 +163,30 @@ def _memory_budget_available() -> bool:
     return cfg is not None and hasattr(cfg, "activation_memory_budget")
 
 
+#: share of a step's activations the compiled backward may save instead of recomputing
+ACTIVATION_MEMORY_BUDGET = float(os.environ.get("DEDP_ACTIVATION_BUDGET", 0.0))
+
+
 def _recompute_in_graph():
     """Let the compiled graph's backward recompute the [n, S, S] kernel matrices from
     the step's inputs instead of saving them: fused recomputation is cheap, and it
     keeps the saved state of a whole horizon at O(M S) per step, which replaces the
     (much slower) Python-level checkpointing."""
+    stack = contextlib.ExitStack()
     if _memory_budget_available():
-        return torch._functorch.config.patch(activation_memory_budget=0.0)
-    return contextlib.nullcontext()
+        stack.enter_context(torch._functorch.config.patch(activation_memory_budget=ACTIVATION_MEMORY_BUDGET))
+    stack.enter_context(_no_wrapper_asserts())
+    return stack
+
+
+def _no_wrapper_asserts():
+    """Compile without inductor's per-call size/stride/alignment asserts on every
+    buffer: dynamo's guards already pin the (static) shapes, and this step's graphs
+    have hundreds of buffers (Berlin-size epoch 7.6 -> 6.5 s and 8.1 -> 7.1 s side by
+    side, on a shared 2-core machine whose epoch-to-epoch noise is about as large)."""
+    cfg = getattr(getattr(torch, "_inductor", None), "config", None)
+    keys = {k: False for k in ("size_asserts", "alignment_asserts") if cfg is not None and hasattr(cfg, k)}
+    return cfg.patch(**keys) if keys else contextlib.nullcontext()
 
 
 def begin_pass(policy) -> None:

@@ -69,6 +69,16 @@ class EventIndex:
     #: binomial buckets' support size -> (grid counts [G], hat-function weights [G, S]):
     #: their acceptance given the own count is evaluated on G counts and interpolated
     accept_grid: dict[int, tuple[torch.Tensor, torch.Tensor]]
+    #: links only (for :func:`acceptance_tables`): flat positions, a location's row
+    #: among them (-1 off links), and each link's R(y), capacity C and storage N
+    link_rows: torch.Tensor
+    link_row: torch.Tensor
+    receive_links: torch.Tensor
+    link_cap: torch.Tensor
+    link_storage: torch.Tensor
+    #: "prefix" (O(1) lookups in prefix sums) or "dense" (the ratio summed over every
+    #: receiver count: the reference the prefix form is tested against)
+    accept_impl: str = "prefix"
 
 
 #: own counts at which a binomial bucket's acceptance is evaluated (then interpolated):
@@ -103,7 +113,51 @@ def event_index(cm: CompiledModel) -> EventIndex:
     R = torch.minimum(cm.cap_step.clamp(max=1e12)[:, None], cm.storage.clamp(max=1e12)[:, None] - y[None, :]).clamp(min=0)
     grids = {b.size: _hat_interpolation(b.size, ACCEPT_GRID, cm.device, cm.dtype)
              for b in cm.buckets if b.family == "binomial" and b.size > ACCEPT_GRID}
-    return EventIndex(evs, locs, sigs, tol, R, S, grids)
+    rows = torch.nonzero(cm.is_link).flatten()
+    row_of = torch.full((cm.M,), -1, dtype=torch.long, device=cm.device)
+    row_of[rows] = torch.arange(len(rows), device=cm.device)
+    return EventIndex(evs, locs, sigs, tol, R, S, grids, rows, row_of, R[rows],
+                      cm.cap_step.clamp(max=1e12)[rows], cm.storage.clamp(max=1e12)[rows])
+
+
+def acceptance_tables(cm: CompiledModel, qs: list[torch.Tensor], ix: "EventIndex"):
+    """Per link j the prefix sums that make ``E_q[min(1, R_j(Y) / x)]`` an O(1) lookup.
+
+    With ``R(y) = min(C, N - y)^+`` and ``x > 0``, ``min(1, R(y) / x) = 1`` exactly when
+    ``C >= x`` and ``y <= N - x``, and ``R(y) / x`` above that count, so
+
+        E[min(1, R(Y) / x)] = P(Y <= y*) + sum_{y > y*} q(y) R(y) / x,
+        y* = floor(N - x)  (-1 if C < x)
+
+    The same value as summing the ratio over every count y (and, the function being
+    continuous in x, the same derivative almost everywhere), at O(S) per link instead
+    of O(S) per (event, own count).  The tail is a suffix sum of terms each below x,
+    so it keeps its relative precision however small x is (a difference of prefix
+    sums would not).  Rows are the links in ``ix.link_rows``; column i holds
+    ``P(Y < i)`` and ``sum_{y >= i} q(y) R(y)``, i = 0..S."""
+    S = ix.link_size
+    Q = torch.cat([torch.nn.functional.pad(q, (0, S - b.size)) if b.size <= S else q[:, :S]
+                   for b, q in zip(cm.buckets, qs)])[ix.link_rows]  # [L, S]
+    z = Q.new_zeros(Q.shape[0], 1)
+    F = torch.cat([z, torch.cumsum(Q, -1)], -1)  # [L, S + 1]
+    T = torch.cat([torch.flip(torch.cumsum(torch.flip(Q * ix.receive_links, (-1,)), -1), (-1,)), z], -1)
+    return F, T
+
+
+def acceptance(cm: CompiledModel, tables, ix: "EventIndex", j: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
+    """``E_q[min(1, R_j(Y) / x)]`` for links ``j`` [e] and demands ``x`` [e, G] (total mass where x <= 0)."""
+    F, T = tables
+    S1 = ix.link_size + 1
+    r = ix.link_row[j][:, None]  # [e, 1] row of each target link in the tables
+    xp = x.clamp(min=1e-30)
+    with torch.no_grad():
+        C, N = ix.link_cap[r], ix.link_storage[r]
+        ystar = torch.where(C >= xp, torch.floor(N - xp), torch.full_like(xp, -1.0)).clamp(-1, S1 - 2)
+        flat = r * S1 + (ystar + 1).long()
+        last = r * S1 + (S1 - 1)
+    Ff, Tf = F.reshape(-1), T.reshape(-1)
+    rho = Ff[flat] + Tf[flat] / xp
+    return torch.where(x > 0, rho, Ff[last].expand_as(rho))
 
 
 def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, dep_of_loc: torch.Tensor, ix: EventIndex):
@@ -130,8 +184,11 @@ def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, d
         tabs.append(d)
         dem = dem.index_put((ev,), (q[loc] * d).sum(-1))
     D = torch.zeros(cm.M, dtype=dt, device=dev).index_add(0, cm.dst, dem)
-    S = ix.link_size
-    Q = torch.cat([torch.nn.functional.pad(q, (0, S - b.size)) if b.size <= S else q[:, :S] for b, q in zip(cm.buckets, qs)])
+    accept = acceptance_tables(cm, qs, ix) if ix.accept_impl == "prefix" else None
+    Q = None
+    if accept is None:
+        S = ix.link_size
+        Q = torch.cat([torch.nn.functional.pad(q, (0, S - b.size)) if b.size <= S else q[:, :S] for b, q in zip(cm.buckets, qs)])
     flows = torch.zeros(cm.E, dtype=dt, device=dev)
     leave = []
     for b, q, ev, loc, tl, d in zip(cm.buckets, qs, ix.events, ix.local, ix.to_link, tabs):
@@ -141,9 +198,12 @@ def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, d
             interp = ix.accept_grid.get(b.size) if b.family == "binomial" else None
             d_tl = d[tl] if interp is None else d[tl][:, interp[0]]  # [e', S or G]
             dv = (D[j] - dem[e])[:, None] + d_tl
-            R = ix.receive[j][:, None, :]
-            ratio = torch.where(dv[:, :, None] > 0, R / torch.maximum(dv[:, :, None], R).clamp(min=1e-30), torch.ones_like(R))
-            rho = (Q[j][:, None, :] * ratio).sum(-1)
+            if accept is None:
+                R = ix.receive[j][:, None, :]
+                ratio = torch.where(dv[:, :, None] > 0, R / torch.maximum(dv[:, :, None], R).clamp(min=1e-30), torch.ones_like(R))
+                rho = (Q[j][:, None, :] * ratio).sum(-1)
+            else:
+                rho = acceptance(cm, accept, ix, j, dv)
             if interp is not None:
                 rho = rho @ interp[1]
             acc = d.index_put((tl,), d[tl] * rho)

@@ -104,10 +104,13 @@ class ControlMap(nn.Module):
         w = torch.softmax(dep_logit, dim=1) * self.dep_total[:, None]
         cum = torch.cumsum(w, dim=1)
         self._curve = torch.repeat_interleave(cum, self.dep_interval, dim=1)[:, : self.cm.H] if self.dep_interval > 1 else cum
+        # one column per step through a single unbind: indexing ``_curve[:, t]`` per step
+        # would make every step's backward materialise a zero [n_dep, H] gradient
+        self._curve_cols = self._curve.unbind(1)
 
     def backlog_fraction(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> torch.Tensor:
         present = mean[self.dep_pos]
-        due = self._curve[:, t] - departed
+        due = self._curve_cols[t] - departed
         return torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
 
     def to_controls(self, dep_prob: torch.Tensor, div_logit: torch.Tensor, sig_logit: torch.Tensor) -> StepControls:
@@ -145,12 +148,30 @@ class TablePolicy(nn.Module):
         c.set_curve(c.base_dep_logit + self.dep)
         ctl = c.to_controls(c.dep_total, c.base_div_logit[:, None] + self.div, c.base_sig_logit[:, None] + self.sig)
         self._split, self._green = ctl.split, ctl.green
+        # per-interval columns through one unbind each (see ControlMap.set_curve)
+        self._split_cols = ctl.split.unbind(1) if ctl.split.dim() == 2 else None
+        self._green_cols = ctl.green.unbind(1) if ctl.green.dim() == 2 else None
 
     def forward(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> StepControls:
         c = self.cmap
-        split = self._split[:, t // c.route_interval] if self._split.dim() == 2 else self._split
-        green = self._green[:, t // c.signal_interval] if self._green.dim() == 2 else self._green
+        split = self._split_cols[t // c.route_interval] if self._split_cols is not None else self._split
+        green = self._green_cols[t // c.signal_interval] if self._green_cols is not None else self._green
         return StepControls(c.backlog_fraction(t, mean, departed), split, green)
+
+
+def mlp(n_in: int, n_out: int, hidden: int = 64, layers: int = 4) -> nn.Sequential:
+    """``layers`` linear layers, tanh between them.  The last layer starts at zero, so
+    that a fresh network's policy is the scenario's own (its residual is zero)."""
+    mods: list[nn.Module] = []
+    d = n_in
+    for _ in range(layers - 1):
+        mods += [nn.Linear(d, hidden), nn.Tanh()]
+        d = hidden
+    last = nn.Linear(d, n_out)
+    nn.init.zeros_(last.weight)
+    nn.init.zeros_(last.bias)
+    mods.append(last)
+    return nn.Sequential(*mods)
 
 
 class NNPolicy(nn.Module):
@@ -172,16 +193,7 @@ class NNPolicy(nn.Module):
         self.n_div = cmap.base_div_logit.shape[0] if "routes" in cmap.controls else 0
         self.n_sig = cmap.base_sig_logit.shape[0] if "signals" in cmap.controls else 0
         n_out = max(1, self.n_dep + self.n_div + self.n_sig)
-        mods: list[nn.Module] = []
-        d = n_in
-        for _ in range(layers - 1):
-            mods += [nn.Linear(d, hidden), nn.Tanh()]
-            d = hidden
-        last = nn.Linear(d, n_out)
-        nn.init.zeros_(last.weight)
-        nn.init.zeros_(last.bias)
-        mods.append(last)
-        self.net = nn.Sequential(*mods).to(device=cm.device, dtype=cm.dtype)
+        self.net = mlp(n_in, n_out, hidden, layers).to(device=cm.device, dtype=cm.dtype)
 
     def features(self, t: int, mean: torch.Tensor) -> torch.Tensor:
         cm = self.cmap.cm

@@ -6,7 +6,6 @@ policy whose runs all failed appears with ``null`` metrics and its reasons.
 from __future__ import annotations
 
 import csv
-import io
 import json
 import math
 from pathlib import Path
@@ -15,6 +14,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from dedp_sumo.atomic import atomic_write
+from dedp_sumo.plotting import pyplot, save_png
 from dedp_sumo.replay.metrics import METRIC_KEYS, interval
 from dedp_sumo.replay.plan import RunResult
 
@@ -120,31 +120,12 @@ def write_json(path: Path, doc: dict) -> None:
         fh.write("\n")
 
 
-def _save(fig, path: Path) -> None:
-    import matplotlib.pyplot as plt
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    plt.close(fig)
-    with atomic_write(path, "wb") as fh:
-        fh.write(buf.getvalue())
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def plot_distribution(path: Path, times: np.ndarray, series: Mapping[str, Mapping[str, np.ndarray]],
                       predicted: Mapping[str, np.ndarray] | None = None) -> None:
     """The paper's Fig. 6: vehicles at each activity type and on roads over the day,
     one panel per policy (``series[policy][kind] -> [T]``); the model's prediction for
     ``dedp`` dashed."""
-    plt = _plt()
+    plt = pyplot()
     n = max(1, len(series))
     cols = min(3, n)
     rows = math.ceil(n / cols)
@@ -162,12 +143,11 @@ def plot_distribution(path: Path, times: np.ndarray, series: Mapping[str, Mappin
         ax.axis("off")
     axes[0][0].set_ylabel("vehicles (SUMO)")
     axes[0][0].legend(fontsize=7)
-    fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
 
 
 def plot_fidelity(path: Path, predicted: np.ndarray, measured: np.ndarray, kinds: Sequence[str], fid: dict) -> None:
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(4.8, 4.5))
     kinds = np.asarray(kinds)
     for j, kind in enumerate(sorted(set(kinds))):
@@ -181,12 +161,11 @@ def plot_fidelity(path: Path, predicted: np.ndarray, measured: np.ndarray, kinds
     ax.set_ylabel("SUMO measured x sample factor")
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
 
 
 def plot_comparison(path: Path, policies: Mapping[str, dict]) -> None:
-    plt = _plt()
+    plt = pyplot()
     keys = ["delay_s"] + (["score"] if any(p.get("score") is not None for p in policies.values()) else [])
     fig, axes = plt.subplots(1, len(keys), figsize=(4.5 * len(keys), 3.4), squeeze=False)
     names = list(policies)
@@ -202,8 +181,7 @@ def plot_comparison(path: Path, policies: Mapping[str, dict]) -> None:
         ax.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
         ax.set_ylabel(LABELS.get(k, k))
         ax.grid(alpha=0.3, axis="y")
-    fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
 
 
 def write_distribution_csv(path: Path, times: np.ndarray, series: Mapping[str, Mapping[str, np.ndarray]]) -> None:

@@ -21,9 +21,11 @@ with the whole batch, ``batched_policy=True``, when it accepts ``[R, M]`` /
 """
 from __future__ import annotations
 
+import heapq
 import math
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 
 from dedp_sumo.inference.compiled import CompiledModel
@@ -83,6 +85,9 @@ class Sampler:
                        for r in range(max(rank, default=-1) + 1)]
         self.in_ev = [[v for v in range(cm.E) if int(cm.dst[v]) == j] for j in range(cm.M)]
         self.src_l, self.dst_l, self.K_l = src, cm.dst.tolist(), cm.K.tolist()
+        self._src_np, self._dst_np = np.asarray(self.src_l, dtype=np.int64), np.asarray(self.dst_l, dtype=np.int64)
+        self._K_np = np.asarray(self.K_l, dtype=np.int64)
+        self._in_ev_np = [np.asarray(ev, dtype=np.int64) for ev in self.in_ev]
         #: run-steps that needed the bound-K resolution so far
         self.resolved = 0
 
@@ -126,27 +131,34 @@ class Sampler:
 
     def _resolve(self, x: torch.Tensor, n: torch.Tensor) -> torch.Tensor:
         """Step 5 for one run: send back arrivals uniformly at random until no location
-        exceeds its bound (lowest flat index first, as the exact oracle enumerates)."""
-        nl = [int(v) for v in n.tolist()]
-        new = [int(v) for v in x.tolist()]
-        for v, c in enumerate(nl):
-            new[self.src_l[v]] -= c
-            new[self.dst_l[v]] += c
-        while True:
-            over = [j for j in range(self.cm.M) if new[j] > self.K_l[j]]
-            if not over:
-                break
-            j = over[0]
-            e = new[j] - self.K_l[j]
-            evs = [v for v in self.in_ev[j] if nl[v] > 0]
-            labels = [v for v in evs for _ in range(nl[v])]
+        exceeds its bound (lowest flat index first, as the exact oracle enumerates).
+
+        A heap of the overflowing locations gives the lowest one each round without a
+        scan of all M (a city has thousands, a step overflows a few); a returned
+        arrival can make its source overflow, which then joins the heap."""
+        nl = n.detach().cpu().numpy().astype(np.int64)
+        new = x.detach().cpu().numpy().astype(np.int64)
+        np.subtract.at(new, self._src_np, nl)
+        np.add.at(new, self._dst_np, nl)
+        K, src = self._K_np, self._src_np
+        heap = np.nonzero(new > K)[0].tolist()  # ascending: already a heap
+        while heap:
+            j = heapq.heappop(heap)
+            e = int(new[j] - K[j])
+            if e <= 0:  # a stale entry: resolved since it was pushed
+                continue
+            evs = self._in_ev_np[j]
+            labels = np.repeat(evs, nl[evs])  # one label per arrival, in event order
             pick = torch.randperm(len(labels), generator=self.gen, device=self.gen.device if self.gen is not None else "cpu")[:e].tolist()
             for k in pick:
                 v = labels[k]
                 nl[v] -= 1
                 new[j] -= 1
-                new[self.src_l[v]] += 1
-        return torch.as_tensor(nl, dtype=n.dtype, device=n.device)
+                s = src[v]
+                new[s] += 1
+                if new[s] > K[s]:
+                    heapq.heappush(heap, int(s))
+        return torch.from_numpy(nl).to(dtype=n.dtype, device=n.device)
 
 
 class BatchedTablePolicy:

@@ -1,0 +1,132 @@
+"""The fast paths of the EP step against the reference computations they replace.
+
+* Acceptance (spillback): ``E_q[min(1, R_j(Y) / x)]`` is looked up in per-link
+  prefix/suffix sums (:func:`dedp_sumo.inference.kernel.acceptance`) instead of
+  summing the ratio over every receiver count.  It is an identity, not an
+  approximation, so in float64 the EP value and gradient must equal the dense sum's
+  to rounding (1e-10 relative; measured ~1e-15), on models where the receiving
+  limit binds (storage of 2-3 vehicles, so the link really fills).
+"""
+from __future__ import annotations
+
+import pytest
+import torch
+
+from dedp_sumo.inference.compiled import compile_model
+from dedp_sumo.inference.ep import Engine, ep_value, forward_messages, backward_messages
+from dedp_sumo.inference.kernel import acceptance, acceptance_tables
+from dedp_sumo.optim.policies import ControlMap, TablePolicy
+
+from dedp_sumo.model.build import RawMovement, build_model
+from dedp_sumo.model.core import Scoring, TimeGrid
+
+from models import chain_model, link, parallel_routes_model, trips
+
+F64 = torch.float64
+
+
+def _setup(model, dtype=F64):
+    cm = compile_model(model, dtype=dtype)
+    pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long)
+    eng = Engine(cm, pos, compile=False)
+    cmap = ControlMap(model, cm, ("departures", "routes"), route_interval_s=100.0, departure_interval_s=5 * model.time.step_s)
+    return cm, eng, TablePolicy(cmap)
+
+
+def spaced_chain(n_agents=8, steps=40, storage=2.5):
+    """o -> a -> b -> d with departures planned one per second, b slower than a."""
+    links = [link("a", 10.0, 4.0, 1.0, storage=storage), link("b", 10.0, 1.0, 0.4, storage=storage)]
+    return build_model(name="chain", source_format="test", source_files=["chain"], links=links,
+                       movements=[RawMovement("a", "b")], plans=trips(n_agents, ["a", "b"], spacing=1.0), signals=[],
+                       time=TimeGrid(0.0, 1.0, steps), scoring=Scoring())
+
+
+SPILLBACK = {
+    # 8 agents into a chain whose links hold 2.5 vehicles and b drains slower than a fills
+    "chain": spaced_chain,
+    # both routes short of storage: the diverge's acceptance binds per branch
+    "routes": lambda: parallel_routes_model(n_agents=12, cap_fast=0.3, cap_slow=0.15, steps=40, step_s=5.0),
+}
+
+
+def _value_and_grad(model_fn, impl, betas_ep):
+    cm, eng, pol = _setup(model_fn())
+    eng.index.accept_impl = impl
+    betas = None
+    if betas_ep:
+        tr = forward_messages(eng, pol)
+        betas = backward_messages(eng, pol, tr)
+    v = ep_value(eng, pol, betas)
+    v.backward()
+    g = torch.cat([p.grad.flatten() for p in pol.parameters() if p.grad is not None])
+    return float(v.detach()), g
+
+
+@pytest.mark.parametrize("name", sorted(SPILLBACK))
+@pytest.mark.parametrize("betas_ep", [False, True])
+def test_prefix_acceptance_equals_dense_sum(name, betas_ep, monkeypatch):
+    import dedp_sumo.inference.kernel as K
+
+    lowest = []
+    real = K.acceptance
+    monkeypatch.setattr(K, "acceptance", lambda *a: lowest.append(float((r := real(*a)).min())) or r)
+    v_d, g_d = _value_and_grad(SPILLBACK[name], "dense", betas_ep)
+    v_p, g_p = _value_and_grad(SPILLBACK[name], "prefix", betas_ep)
+    print(f"\n{name}: value {v_d:.6f}, |grad| {g_d.abs().max():.3e}; prefix - dense: value {v_p - v_d:.2e}, "
+          f"grad {(g_p - g_d).abs().max():.2e}")
+    assert min(lowest) < 0.5  # the receiving limit really binds somewhere
+    assert abs(v_p - v_d) <= 1e-10 * abs(v_d)
+    assert g_d.abs().max() > 1e-6
+    assert (g_p - g_d).abs().max() <= 1e-10 * g_d.abs().max()
+
+
+def test_prefix_acceptance_tables_on_random_marginals():
+    """Random receiver marginals and demands spanning 1e-12 .. 10 x capacity, and x <= 0."""
+    model = chain_model(n_agents=20, steps=5, step_s=1.0, length=30.0, speed=2.0, cap=1.5, storage=6.3)
+    cm, eng, _ = _setup(model)
+    ix = eng.index
+    g = torch.Generator().manual_seed(0)
+    qs = []
+    for b in cm.buckets:
+        q = torch.rand(b.stop - b.start, b.size, generator=g, dtype=F64) * b.valid
+        qs.append((q / q.sum(-1, keepdim=True)).requires_grad_(True))
+    j = ix.link_rows.repeat(50)
+    x = torch.cat([torch.zeros(len(j), 1, dtype=F64), -torch.ones(len(j), 1, dtype=F64),
+                   10 ** (torch.rand(len(j), 6, generator=g, dtype=F64) * 13 - 12) * 15], 1).requires_grad_(True)
+    rho = acceptance(cm, acceptance_tables(cm, qs, ix), ix, j, x)
+    Q = torch.cat([torch.nn.functional.pad(q, (0, ix.link_size - q.shape[1])) if q.shape[1] <= ix.link_size
+                   else q[:, :ix.link_size] for q in qs])[j]
+    R = ix.receive[j][:, None, :]
+    ratio = torch.where(x[:, :, None] > 0, R / torch.maximum(x[:, :, None], R).clamp(min=1e-30), torch.ones_like(R))
+    ref = (Q[:, None, :] * ratio).sum(-1)
+    assert (rho - ref).abs().max() <= 1e-12
+    w = torch.rand(rho.shape, generator=g, dtype=F64)
+    ga = torch.autograd.grad((rho * w).sum(), [x, *qs])
+    gr = torch.autograd.grad((ref * w).sum(), [x, *qs])
+    for a, b in zip(ga, gr):
+        assert torch.allclose(a, b, rtol=1e-9, atol=1e-12)
+
+
+def test_bucket_ladder_changes_only_the_padding():
+    """Padded states carry no probability: the 4, 6, 8, 12, ... ladder and the
+    power-of-two one give the same value and gradient (float64, 1e-10 relative),
+    with fewer kernel entries."""
+    from dedp_sumo.inference.compiled import _bucket_sizes
+
+    model = parallel_routes_model(n_agents=20, cap_fast=0.3, cap_slow=0.15, steps=30, step_s=5.0)
+    out = {}
+    for ladder in ("pow2", "pow1.5"):
+        cm = compile_model(model, dtype=F64, bucket_ladder=ladder)
+        pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long)
+        eng = Engine(cm, pos, compile=False)
+        pol = TablePolicy(ControlMap(model, cm, ("departures", "routes"), route_interval_s=50.0, departure_interval_s=25.0))
+        tr = forward_messages(eng, pol)
+        v = ep_value(eng, pol, backward_messages(eng, pol, tr))
+        v.backward()
+        g = torch.cat([p.grad.flatten() for p in pol.parameters() if p.grad is not None])
+        out[ladder] = (float(v.detach()), g, cm.kernel_entries, sorted({b.size for b in cm.buckets}))
+    (v2, g2, n2, s2), (v15, g15, n15, s15) = out["pow2"], out["pow1.5"]
+    assert s2 != s15 and n15 < n2
+    assert abs(v15 - v2) <= 1e-10 * abs(v2)
+    assert g2.abs().max() > 1e-6 and (g15 - g2).abs().max() <= 1e-10 * g2.abs().max()
+    assert list(_bucket_sizes(torch.arange(0, 26).numpy(), "pow1.5")) == [4] * 4 + [6] * 2 + [8] * 2 + [12] * 4 + [16] * 4 + [24] * 8 + [32] * 2
