@@ -95,43 +95,53 @@ def departure_times(model: Model, curve: np.ndarray) -> dict[tuple[int, int], fl
 
 
 class _Router:
-    """Free-flow shortest paths over the model's link-to-link events."""
+    """Free-flow shortest paths over the model's link-to-link events.
+
+    One reverse Dijkstra per destination gives every location's next hop towards it,
+    so a reroute costs a walk, not a search: a city-size model reroutes its agents at
+    hundreds of thousands of (diverge branch, destination) pairs, but has only a few
+    hundred destinations."""
 
     def __init__(self, model: Model):
         self.model = model
-        self.succ: dict[int, list[int]] = defaultdict(list)
+        self.pred: dict[int, list[int]] = defaultdict(list)
         for e in model.events:
             if e.kind == "move":
-                self.succ[e.src].append(e.dst)
-        self.cache: dict[tuple[int, int], list[int] | None] = {}
+                self.pred[e.dst].append(e.src)
+        self.toward: dict[int, dict[int, int]] = {}  # destination -> {location: next hop}
+
+    def _tree(self, b: int) -> dict[int, int]:
+        locs = self.model.locations
+        # the cost of a path is the free-flow time of every link it enters
+        dist = {b: 0.0}
+        nxt: dict[int, int] = {b: b}
+        pq = [(0.0, b)]
+        while pq:
+            d, v = heapq.heappop(pq)
+            if d > dist[v]:
+                continue
+            nd = d + locs[v].free_flow_time_s
+            for u in self.pred.get(v, ()):
+                if nd < dist.get(u, math.inf):
+                    dist[u], nxt[u] = nd, v
+                    heapq.heappush(pq, (nd, u))
+        return nxt
 
     def path(self, a: int, b: int) -> list[int] | None:
-        key = (a, b)
-        if key in self.cache:
-            return self.cache[key]
-        locs = self.model.locations
-        dist = {a: 0.0}
-        prev: dict[int, int] = {}
-        pq = [(0.0, a)]
-        while pq:
-            d, u = heapq.heappop(pq)
-            if u == b:
-                break
-            if d > dist.get(u, math.inf):
-                continue
-            for v in self.succ.get(u, ()):
-                nd = d + locs[v].free_flow_time_s
-                if nd < dist.get(v, math.inf):
-                    dist[v], prev[v] = nd, u
-                    heapq.heappush(pq, (nd, v))
-        if b not in dist:
-            self.cache[key] = None
+        tree = self.toward.get(b)
+        if tree is None:
+            tree = self.toward[b] = self._tree(b)
+        if a not in tree:
             return None
-        p = [b]
-        while p[-1] != a:
-            p.append(prev[p[-1]])
-        self.cache[key] = p[::-1]
-        return self.cache[key]
+        p = [a]
+        while p[-1] != b:
+            p.append(tree[p[-1]])
+        return p
+
+
+#: a leg follows the learned splits at this many diverges off its route at most, then
+#: the shortest path: splits that send it round a loop cannot keep it driving forever
+MAX_DIVERSIONS = 64
 
 
 def assign_routes(model: Model, split_at, dep_times: dict[tuple[int, int], float]) -> dict[tuple[int, int], list[int]]:
@@ -159,10 +169,11 @@ def assign_routes(model: Model, split_at, dep_times: dict[tuple[int, int], float
             out: list[int] = []
             cur = src_fac
             i = 0
+            diversions = 0
             while True:
                 di = by_loc.get(cur)
                 nxt = route[i] if i < len(route) else None
-                if di is not None and nxt is not None:
+                if di is not None and nxt is not None and diversions < MAX_DIVERSIONS:
                     shares = split_at(di, t)
                     cnt = assigned[(di, int(t // 900))]
                     n = sum(cnt.values()) + 1
@@ -175,6 +186,7 @@ def assign_routes(model: Model, split_at, dep_times: dict[tuple[int, int], float
                             route = out + tail
                             nxt = choice
                             i = len(out)
+                            diversions += 1
                 if nxt is None:
                     break
                 out.append(nxt)
