@@ -130,3 +130,43 @@ def test_bucket_ladder_changes_only_the_padding():
     assert abs(v15 - v2) <= 1e-10 * abs(v2)
     assert g2.abs().max() > 1e-6 and (g15 - g2).abs().max() <= 1e-10 * g2.abs().max()
     assert list(_bucket_sizes(torch.arange(0, 26).numpy(), "pow1.5")) == [4] * 4 + [6] * 2 + [8] * 2 + [12] * 4 + [16] * 4 + [24] * 8 + [32] * 2
+
+
+@pytest.mark.slow
+def test_compiled_step_core_equals_eager_and_one_graph_serves_every_pass():
+    """The compiled step core (what every long-horizon run uses) against the eager one.
+
+    float32 as in production: the compiled kernels reorder sums, so the forward value
+    and the EP gradient may differ by float32 rounding accumulated over 40 steps
+    (1e-4 relative; measured ~1e-7), never by a different formula.  The no-grad sweeps
+    of a message refresh (mean field, then EP) must run on the graph the
+    differentiable objective compiles: one forward graph for the step core, so a
+    cold start compiles it once."""
+    torch._dynamo.reset()
+    results = {}
+    for compiled in (False, True):
+        model = spaced_chain()
+        cm = compile_model(model, dtype=torch.float32)
+        pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long)
+        eng = Engine(cm, pos, compile=compiled)
+        cmap = ControlMap(model, cm, ("departures", "routes"), route_interval_s=100.0, departure_interval_s=5 * model.time.step_s)
+        pol = TablePolicy(cmap)
+        with torch.no_grad():
+            pol.dep.add_(torch.linspace(-1.0, 1.0, pol.dep.numel()).reshape(pol.dep.shape))
+        before = torch._dynamo.utils.counters["stats"]["unique_graphs"]
+        tr_mf = forward_messages(eng, pol)
+        betas = backward_messages(eng, pol, tr_mf)
+        tr_ep = forward_messages(eng, pol, betas)
+        v = ep_value(eng, pol, betas)
+        v.backward()
+        graphs = torch._dynamo.utils.counters["stats"]["unique_graphs"] - before
+        results[compiled] = (tr_mf.value, tr_ep.value, float(v.detach()), pol.dep.grad.clone(), tr_ep.mean, graphs)
+        assert eng.compiled == compiled
+    eager, comp = results[False], results[True]
+    for a, b in zip(eager[:3], comp[:3]):
+        assert abs(a - b) <= 1e-4 * abs(a)
+    assert torch.allclose(comp[4], eager[4], atol=1e-4)
+    g0, g1 = eager[3].flatten(), comp[3].flatten()
+    assert float((g0 - g1).norm()) <= 1e-3 * float(g0.norm()) + 1e-6
+    # step core + backward step: two graphs whatever the pass (grad or not, MF or EP)
+    assert comp[5] == 2, comp[5]

@@ -100,7 +100,8 @@ class Engine:
             # small tensors: intra-op threads cost more in synchronisation than they
             # gain, and oversubscribe a shared machine badly
             torch.set_num_threads(1)
-        # one compiled graph per pass kind (grad or not, EP or mean field); dynamo keeps each
+        # two compiled graphs: the step core (every forward pass, see core()) and the
+        # backward step of eq. 3
         self._compiled = _want_compile(cm, compile)
         self._unit_betas = None
         self._fns = {"core": self._core_eager, "back": self._back_eager}
@@ -151,7 +152,21 @@ class Engine:
                 self._unit_betas = tuple(torch.ones(b.stop - b.start, b.size, dtype=self.cm.dtype, device=self.cm.device)
                                          for b in self.cm.buckets)
             betas = self._unit_betas
-        return self._call("core", tuple(alphas), None if betas is None else tuple(betas), ctrl.dep_prob, ctrl.split, ctrl.green, w)
+        if not self._compiled:
+            return self._call("core", tuple(alphas), None if betas is None else tuple(betas), ctrl.dep_prob, ctrl.split, ctrl.green, w)
+        # one compiled graph serves the no-grad sweeps of a message refresh and the
+        # differentiable objective: dynamo keys graphs on grad mode and on every input's
+        # requires_grad, and a second (inference) graph cost 4-8 s of the ~45 s cold
+        # first epoch of SynthTown (side by side).  So every float input the objective may
+        # differentiate enters with requires_grad, and no-grad callers drop the graph
+        floats = [*alphas, ctrl.dep_prob, ctrl.split, ctrl.green]
+        if not torch.is_grad_enabled():
+            with torch.enable_grad():
+                floats = [x.detach().requires_grad_() for x in floats]
+                out = self._call("core", tuple(floats[:-3]), tuple(betas), *floats[-3:], w)
+            return tuple(x.detach() for x in out[0]), *(x.detach() for x in out[1:])
+        floats = [x if x.requires_grad else x.detach().requires_grad_() for x in floats]
+        return self._call("core", tuple(floats[:-3]), tuple(betas), *floats[-3:], w)
 
     def back(self, alphas, ctrl: StepControls, beta_next):
         """One step of eq. 3 without the reward term: each location's kernel applied to beta_{t+1}."""
