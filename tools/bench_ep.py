@@ -20,9 +20,10 @@ messages).  Before every timed epoch the policy and Adam state are restored to t
 values before the warm-up, so each timed epoch computes on the scenario's own
 (finite) controls even if an update went wrong (``grad_finite`` records whether the
 warm-up gradient was finite).  ``refresh_s`` is the message refresh measured inside
-the warm-up epoch, ``compile_s`` = warm-up - refresh - epoch (an estimate), and
-``amortized_epoch_s`` = epoch + refresh / ep_refresh (one refresh every
-``ep_refresh`` epochs).
+the warm-up epoch (it includes compiling the step core and the backward step),
+``refresh_warm_s`` one more refresh after the timed epochs, ``compile_s`` = warm-up -
+refresh_warm - epoch (an estimate), and ``amortized_epoch_s`` = epoch + refresh_warm /
+ep_refresh (one refresh every ``ep_refresh`` epochs).
 
 ``flops_per_epoch`` estimates the kernel arithmetic of one timed epoch.  Per step,
 a bucket of ``n`` locations with ``S`` states costs: for the full kernel two
@@ -178,6 +179,11 @@ def child(model_path: str, steps: int | None, epochs: int, threads: int, profile
             t = time.perf_counter()
             values.append(opt.epoch())
             times.append(time.perf_counter() - t)
+    # a refresh on warm graphs: the warm-up's refresh also compiles the step core and
+    # the backward step, which is no part of the refresh that comes every ep_refresh epochs
+    t = time.perf_counter()
+    orig_refresh()
+    refresh_warm_s = time.perf_counter() - t
     refresh_table = None
     if profile:
         from torch.profiler import ProfilerActivity, profile as tprofile
@@ -203,9 +209,9 @@ def child(model_path: str, steps: int | None, epochs: int, threads: int, profile
         "kernel_entries": cm.kernel_entries, "acceptance_entries": accept,
         "families": [b.family for b in cm.buckets], "acceptance": opt.engine.index.accept_impl,
         "epoch_s": round(epoch_s, 3), "epoch_s_all": [round(x, 3) for x in times],
-        "warmup_s": round(warmup_s, 3), "refresh_s": round(refresh_s, 3),
-        "compile_s_est": round(max(0.0, warmup_s - refresh_s - epoch_s), 3),
-        "amortized_epoch_s": round(epoch_s + refresh_s / max(1, cfg.ep_refresh), 3),
+        "warmup_s": round(warmup_s, 3), "refresh_s": round(refresh_s, 3), "refresh_warm_s": round(refresh_warm_s, 3),
+        "compile_s_est": round(max(0.0, warmup_s - refresh_warm_s - epoch_s), 3),
+        "amortized_epoch_s": round(epoch_s + refresh_warm_s / max(1, cfg.ep_refresh), 3),
         "init_s": round(init_s, 3), "load_s": round(load_s, 3), "compiled": bool(opt.engine.compiled),
         "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1),
         "rss_after_load_mb": round(rss_loaded, 1),
@@ -394,8 +400,8 @@ def _summarise(doc: dict) -> None:
         "exponent_steps": (ex["steps"] <= TARGETS["exponent"]) if ex["steps"] is not None else None,
     }
     if b:
-        doc["berlin"] = {k: b[k] for k in ("locations", "agents", "steps", "epoch_s", "amortized_epoch_s", "warmup_s",
-                                           "refresh_s", "peak_rss_mb", "grad_finite")}
+        doc["berlin"] = {k: b.get(k) for k in ("locations", "agents", "steps", "epoch_s", "amortized_epoch_s", "warmup_s",
+                                           "refresh_s", "refresh_warm_s", "peak_rss_mb", "grad_finite")}
     var = [r for r in recs if r.get("sweep") == "variant"]
     if var:
         doc["berlin_malloc_variant"] = {k: var[-1][k] for k in ("malloc", "epoch_s", "warmup_s", "refresh_s", "peak_rss_mb")}
