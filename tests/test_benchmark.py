@@ -126,6 +126,18 @@ def test_sumo_scores_every_method_on_the_same_seeds_locally_and_on_ray(tmp_path,
     # pg replays its own routes file, not ep's
     assert (out / "replay" / "pg" / "routes.rou.xml").read_bytes() != (out / "replay" / "ep" / "routes.rou.xml").read_bytes()
     assert "SUMO reference `original`" in (out / "table.md").read_text()
+    # TRPE measured in SUMO: the model's reward on SUMO's counts, per agent
+    assert table["methods"]["pg"]["sumo_trpe_per_agent"] == pytest.approx(report["policies"]["pg"]["reward"], rel=1e-12)
+
+    # --rescore: the replay files are rewritten from each policy.pt's tables (a stale one
+    # is replaced), SUMO reruns on the same seeds (the same numbers), nothing learned changes
+    pg_routes = (out / "replay" / "pg" / "routes.rou.xml").read_bytes()
+    (out / "replay" / "pg" / "routes.rou.xml").write_bytes(pg_routes.replace(b'lane="20_', b'lane="20_0" x="'))
+    assert main(["benchmark", "--rescore", "--sumo-runs", "2", "--workers", "2", "--no-progress", "-o", str(out)]) == 0
+    assert (out / "replay" / "pg" / "routes.rou.xml").read_bytes() == pg_routes
+    again = json.loads((out / "table.json").read_text())
+    assert again["methods"] == table["methods"]
+    assert {k: v for k, v in again.items() if k != "sumo"} == {k: v for k, v in table.items() if k != "sumo"}
 
     from dedp_sumo.commands.benchmark import SumoScoring, sumo_scores
 
@@ -136,6 +148,14 @@ def test_sumo_scores_every_method_on_the_same_seeds_locally_and_on_ray(tmp_path,
     assert on_ray["scores"] == {n: table["methods"][n]["sumo_score"] for n in ("ep", "pg")}
     strip = lambda doc: {(r["policy"], r["seed"]): {k: v for k, v in r["metrics"].items() if k != "wall_s"} for r in doc["per_run"]}
     assert strip(json.loads((tmp_path / "ray" / "report.json").read_text())) == strip(report)
+
+
+def test_rescore_needs_a_finished_benchmark_dir(tmp_path, capsys):
+    assert main(["benchmark", "--rescore", "--no-progress", "-o", str(tmp_path / "none")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("ConfigError: ") and "table.json" in err and len(err.splitlines()) == 1
+    assert main(["benchmark", "--no-progress", "-o", str(tmp_path / "none")]) == 2
+    assert "SCENARIO" in capsys.readouterr().err
 
 
 def test_sumo_runs_on_a_model_sumo_cannot_replay_is_a_config_error(tmp_path, capsys):

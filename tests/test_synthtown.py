@@ -113,6 +113,9 @@ def test_equil_to_sumo(tmp_path):
              if ev == "end" and el.tag == "edge" and el.get("function") != "internal"}
     assert float(edges["1"].get("length")) == 10000.0  # --matsim.keep-length (else 4,995 m)
     assert float(edges["22"].get("length")) == 35000.0
+    # lanes carry the MATSim capacity at 1,800 veh/h each: 36,000 -> 20, 3,600 -> 2, 1,000 -> 1
+    n_lanes = {e: sum(1 for c in el if c.tag == "lane") for e, el in edges.items()}
+    assert (n_lanes["1"], n_lanes["20"], n_lanes["22"], n_lanes["6"], n_lanes["15"]) == (20, 20, 20, 2, 1)
     veh = [el for ev, el in safexml.iter_elements(tmp_path / "equil.rou.xml") if ev == "end" and el.tag == "vehicle"]
     assert len(veh) == 100
     departs = [float(v.get("depart")) for v in veh]
@@ -122,5 +125,40 @@ def test_equil_to_sumo(tmp_path):
     (stop,) = v1.findall("stop")
     assert (stop.get("lane"), stop.get("actType"), stop.get("parking"), float(stop.get("duration"))) == ("20_0", "w", "true", 13200.0)
     assert float(v1.get("depart")) == 6 * 3600
+    # the work stops are spread round robin over edge 20's lanes, not queued at one spot
+    stop_lanes = [v.find("stop").get("lane") for v in veh]
+    assert sorted(set(stop_lanes)) == sorted(f"20_{i}" for i in range(20))
+    assert max(stop_lanes.count(l) for l in set(stop_lanes)) == 5
     s = run_sumo(cfg, tmp_path)
     assert (s["Inserted"], s["Running"], s["Waiting"], s["arrived"]) == (100, 0, 0, 100)
+
+
+def test_sumo_lanes_carry_the_matsim_capacity():
+    from dedp_sumo.importers.matsim_to_sumo import MAX_LANES, stop_lane, sumo_lanes
+
+    assert sumo_lanes(36000, 1) == 20
+    assert sumo_lanes(3600, 1) == 2
+    assert sumo_lanes(3600.0000001, 1) == 2  # float noise from capacity / capperiod * 3600
+    assert sumo_lanes(3601, 1) == 3
+    assert sumo_lanes(1000, 1) == 1
+    assert sumo_lanes(1000, 3) == 3  # never fewer than MATSim's permlanes
+    assert sumo_lanes(1000, 0.4) == 1
+    assert sumo_lanes(1e9, 1) == MAX_LANES
+    assert sumo_lanes(float("inf"), 2) == MAX_LANES
+    assert [stop_lane("w", i, 3) for i in range(5)] == ["w_0", "w_1", "w_2", "w_0", "w_1"]
+
+
+def test_exported_routes_stop_on_the_lanes_the_conversion_made(tmp_path):
+    """optimize's routes.rou.xml (learned departures, the plans' routes) spreads the work
+    stops over the lanes matsim_to_sumo gave edge 20, using only lanes the bundled net has;
+    the model's sample-scaled capacity does not shrink the lane count."""
+    from dedp_sumo.replay.sumo_outputs import write_routes
+
+    lanes_in_net = {el.get("id") for ev, el in safexml.iter_elements(ST / "synthtown.net.xml") if ev == "end" and el.tag == "lane"}
+    for f in (0.2, 1.0):
+        m = import_matsim(ST / "network.xml", ST / "plans.xml", sample_factor=f)
+        write_routes(m, {}, {}, tmp_path / "r.rou.xml")
+        stops = [el.get("lane") for ev, el in safexml.iter_elements(tmp_path / "r.rou.xml") if ev == "end" and el.tag == "stop"]
+        assert len(stops) == 50
+        assert set(stops) <= lanes_in_net
+        assert sorted(set(stops)) == sorted(f"20_{i}" for i in range(20)), f

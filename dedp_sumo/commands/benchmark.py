@@ -44,7 +44,7 @@ import numpy as np
 import torch
 
 from dedp_sumo.atomic import atomic_write
-from dedp_sumo.errors import ConfigError, InputError
+from dedp_sumo.errors import ConfigError, InputError, ModelFormatError
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.io import load_model
 from dedp_sumo.commands.validate import DEFAULT_TIMEOUT_S
@@ -212,7 +212,7 @@ def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run
     replay it in SUMO."""
     from dedp_sumo.commands.optimize import _id_map
     from dedp_sumo.optim.export import POLICY_FORMAT, POLICY_VERSION
-    from dedp_sumo.replay.sumo_outputs import assign_routes, departure_times, write_routes, write_signal_programs
+    from dedp_sumo.replay.sumo_outputs import write_routes_from_tables, write_signal_programs
 
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -221,16 +221,8 @@ def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run
         write_signal_programs(model, tables["green"], tables["signal_interval_s"], run_dir / "signals.add.xml")
         written.append("signals.add.xml")
     if ("departures" in controls or "routes" in controls) and model.agents:
-        curve = tables.get("planned_curve") if "departures" in controls else None
-        deps = departure_times(model, np.asarray(curve)) if curve is not None else {}
-        split, iv = np.asarray(tables["split"]), tables["route_interval_s"]
-
-        def split_at(di: int, t: float) -> dict[int, float]:
-            k = int(np.clip((t - model.time.begin_s) // iv, 0, split.shape[1] - 1))
-            return {e: float(split[e, k]) for e in model.diverges[di].events}
-
-        routes = assign_routes(model, split_at, deps)
-        write_routes(model, deps, routes, run_dir / "routes.rou.xml", _id_map(model_file, model))
+        write_routes_from_tables(model, tables, run_dir / "routes.rou.xml", _id_map(model_file, model),
+                                 departures="departures" in controls)
         written.append("routes.rou.xml")
     doc = {"format": POLICY_FORMAT, "version": POLICY_VERSION, "config": {"controls": list(controls), "policy": name},
            "model_file": model_file, "model_summary": model.summary(), "policy_kind": name, "state_dict": {},
@@ -461,8 +453,6 @@ def _table(model: Model, model_file: str, config: BenchmarkConfig, task: DedpTas
     from dedp_sumo.baselines.common import CONVERGENCE
 
     pop = max(task.population, 1.0)
-    scores = (sumo_doc or {}).get("scores", {})
-    sumo_rows = (sumo_doc or {}).get("policies", {})
     methods = {}
     for name, rs in runs.items():
         vals = np.array([r.final_value for r in rs])
@@ -476,9 +466,7 @@ def _table(model: Model, model_file: str, config: BenchmarkConfig, task: DedpTas
             "trpe_std": std,
             "epochs_to_converge": float(np.mean(ec)),
             "wall_s": float(np.mean([r.train.wall_s for r in rs])),
-            "sumo_score": scores.get(name),
-            "sumo_score_ci95": (sumo_rows.get(name, {}).get("interval95", {}).get(sumo_doc["metric"]) if sumo_doc else None),
-            "sumo_delay_s": sumo_rows.get(name, {}).get("delay_s"),
+            **_sumo_fields(name, sumo_doc),
             "trpe_per_agent_mean": float(vals.mean() / pop),
             "trpe_per_agent_std": std / pop,
             "trpe_se_mean": float(np.mean([r.final_se for r in rs])),
@@ -504,16 +492,82 @@ def _table(model: Model, model_file: str, config: BenchmarkConfig, task: DedpTas
         "wall_s": "training time per seed in seconds, evaluation excluded",
         "epoch": {"ep": "one EP evaluation + gradient step (optimize's defaults)", "pg": "one batch of 32 sampler runs + one Adam step",
                   "ac": "one batch of 8 parallel episodes with DDPG updates", "gps": "one iLQR iteration on the fluid model + one supervised fit"},
-        "sumo_score": (("not measured (--sumo-runs 0, or the model names no SUMO or MATSim scenario)") if sumo_doc is None else
-                       (f"SUMO's mean {'Charypar-Nagel score per agent (activity plans replayed as stops)' if sumo_doc['metric'] == 'score' else 'model reward per agent on the counts SUMO measured'}"
-                        f" of seed 0's learned policy (replay/NAME), over SUMO seeds {sumo_doc['seeds']} ({sumo_doc['backend']} backend); "
-                        "sumo_score_ci95 is its 95% interval over those seeds; sumo_delay_s the average delay "
-                        "(timeLoss + departDelay); the full report is sumo/report.md")),
+        "sumo_score": _sumo_definition(sumo_doc),
         "sumo": sumo_doc,
         "trpe_local": "GPS only: the same evaluation of iLQR's time-varying local controller (a diagnosis, not a global policy)",
         "config": {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(config).items()},
         "methods": methods,
     }
+
+
+def _sumo_fields(name: str, sumo_doc: dict | None) -> dict:
+    """A method's columns measured in SUMO (None where SUMO was not run)."""
+    row = (sumo_doc or {}).get("policies", {}).get(name, {})
+    ci = row.get("interval95", {})
+    return {"sumo_score": (sumo_doc or {}).get("scores", {}).get(name),
+            "sumo_score_ci95": ci.get(sumo_doc["metric"]) if sumo_doc else None,
+            "sumo_delay_s": row.get("delay_s"),
+            "sumo_trpe_per_agent": row.get("reward"),
+            "sumo_trpe_per_agent_ci95": ci.get("reward")}
+
+
+def _sumo_definition(sumo_doc: dict | None) -> str:
+    if sumo_doc is None:
+        return "not measured (--sumo-runs 0, or the model names no SUMO or MATSim scenario)"
+    what = ("Charypar-Nagel score per agent (activity plans replayed as stops)" if sumo_doc["metric"] == "score"
+            else "model reward per agent on the counts SUMO measured")
+    return (f"SUMO's mean {what} of seed 0's learned policy (replay/NAME), over SUMO seeds {sumo_doc['seeds']} "
+            f"({sumo_doc['backend']} backend); sumo_score_ci95 is its 95% interval over those seeds; sumo_trpe_per_agent "
+            "is the total reward per episode measured in SUMO: the model's reward (model/reward.py) on the counts per "
+            "location and minute that SUMO measured, per agent; sumo_delay_s the average delay (timeLoss + departDelay); "
+            "the full report is sumo/report.md")
+
+
+def rescore(out_dir: Path, sumo: SumoScoring, *, progress: bool = True) -> BenchmarkResult:
+    """Replay a finished benchmark DIR's policies in SUMO again, without training.
+
+    Every ``replay/NAME`` RUN_DIR's SUMO-native files are rewritten from the tables in
+    its ``policy.pt`` (so that they follow the current export, for example after the
+    MATSim -> SUMO conversion changed), then :func:`sumo_scores` replays them, and
+    ``table.json`` / ``table.md`` get the new SUMO columns; everything learned stays
+    as it was."""
+    from dedp_sumo.commands.optimize import _id_map
+    from dedp_sumo.optim.export import load_policy
+    from dedp_sumo.replay.sumo_outputs import write_routes_from_tables, write_signal_programs
+
+    sumo.validate()
+    out_dir = Path(out_dir)
+    tf = out_dir / "table.json"
+    try:
+        table = json.loads(tf.read_text())
+        model_file, controls, names = table["model_file"], table["controls"], list(table["methods"])
+    except FileNotFoundError:
+        raise ConfigError(f"{tf}: not found; pass the DIR of a finished 'dedp-sumo benchmark'") from None
+    except (json.JSONDecodeError, KeyError, TypeError) as e:
+        raise ModelFormatError(f"{tf}: unreadable benchmark table ({type(e).__name__}: {e}); rerun the benchmark") from None
+    model = load_model(Path(model_file))
+    check_replayable(model, Path(model_file), sumo)
+    replay_dirs = {}
+    for name in names:
+        rd = out_dir / "replay" / name
+        if not (rd / "policy.pt").is_file():
+            raise ConfigError(f"{rd / 'policy.pt'}: not found; the benchmark ran with --no-replay, rerun it without")
+        tables = {k: (v.cpu().numpy() if isinstance(v, torch.Tensor) else v) for k, v in load_policy(rd / "policy.pt")["tables"].items()}
+        if "signals" in controls and model.signals:
+            write_signal_programs(model, tables["green"], tables["signal_interval_s"], rd / "signals.add.xml")
+        if ("departures" in controls or "routes" in controls) and model.agents:
+            write_routes_from_tables(model, tables, rd / "routes.rou.xml", _id_map(model_file, model),
+                                     departures="departures" in controls)
+        replay_dirs[name] = rd
+    sumo_doc = sumo_scores(replay_dirs, out_dir / "sumo", sumo, progress=progress)
+    for name in names:
+        table["methods"][name].update(_sumo_fields(name, sumo_doc))
+    table["sumo_score"], table["sumo"] = _sumo_definition(sumo_doc), sumo_doc
+    with atomic_write(tf) as fh:
+        json.dump(table, fh, indent=2)
+    with atomic_write(out_dir / "table.md") as fh:
+        fh.write(_markdown(table))
+    return BenchmarkResult(out_dir, table, ("table.json", "table.md", "sumo"))
 
 
 # ----------------------------------------------------------------------------- outputs
@@ -560,8 +614,9 @@ def _markdown(table: dict) -> str:
     n = table["model"]["agents"]
     lines = [f"# Benchmark: {table['scenario']} ({table['model']['locations']} locations, {n} individuals, "
              f"{table['model']['steps']} steps), {table['seeds']} seeds x {table['epochs']} epochs", "",
-             "| method | TRPE (mean +- sd over seeds) | per individual | MC s.e. | EP-model value | epochs to converge | wall s / seed | SUMO score | SUMO delay s |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "| method | TRPE (mean +- sd over seeds) | per individual | MC s.e. | EP-model value | epochs to converge | wall s / seed "
+             "| SUMO score | SUMO TRPE per individual | SUMO delay s |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for name, m in table["methods"].items():
         epv = "-" if m["trpe_ep_mean"] is None else f"{m['trpe_ep_mean']:.1f}"
         sumo = "-" if m["sumo_score"] is None else f"{m['sumo_score']:.3f}"
@@ -569,14 +624,19 @@ def _markdown(table: dict) -> str:
         if m["sumo_score"] is not None and ci and ci[0] is not None:
             sumo += f" [{ci[0]:.3f}, {ci[1]:.3f}]"
         delay = "-" if m.get("sumo_delay_s") is None else f"{m['sumo_delay_s']:.1f}"
+        strpe = "-" if m.get("sumo_trpe_per_agent") is None else f"{m['sumo_trpe_per_agent']:.2f}"
+        ci = m.get("sumo_trpe_per_agent_ci95")
+        if m.get("sumo_trpe_per_agent") is not None and ci and ci[0] is not None:
+            strpe += f" [{ci[0]:.2f}, {ci[1]:.2f}]"
         lines.append(f"| {m['label']} | {m['trpe_mean']:.1f} +- {m['trpe_std']:.1f} | {m['trpe_per_agent_mean']:.3f} +- {m['trpe_per_agent_std']:.3f} "
-                     f"| {m['trpe_se_mean']:.1f} | {epv} | {m['epochs_to_converge']:.1f} | {m['wall_s']:.0f} | {sumo} | {delay} |")
+                     f"| {m['trpe_se_mean']:.1f} | {epv} | {m['epochs_to_converge']:.1f} | {m['wall_s']:.0f} | {sumo} | {strpe} | {delay} |")
     sumo_doc = table.get("sumo")
     if sumo_doc:
         for ref, row in sumo_doc["policies"].items():
             if ref not in table["methods"] and row.get(sumo_doc["metric"]) is not None:
                 lines += ["", f"SUMO reference `{ref}` (the scenario's own schedule, same seeds): score {row[sumo_doc['metric']]:.3f}, "
-                              f"delay {row['delay_s']:.1f} s."]
+                              + (f"TRPE per individual {row['reward']:.2f}, " if row.get("reward") is not None else "")
+                              + f"delay {row['delay_s']:.1f} s."]
         for f in sumo_doc.get("failed") or []:
             lines += ["", f"SUMO run failed: {f['policy']} seed {f['seed']}: {f['reason']}"]
     local = {n: m for n, m in table["methods"].items() if "trpe_local_mean" in m}
@@ -634,7 +694,9 @@ def _plot_distribution(path: Path, model: Model, runs: dict) -> None:
 
 # ----------------------------------------------------------------------------- CLI
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scenario", type=Path, help="a bundled scenario folder (e.g. networks/synthtown) or a model file")
+    p.add_argument("scenario", type=Path, nargs="?", help="a bundled scenario folder (e.g. networks/synthtown) or a model file")
+    p.add_argument("--rescore", action="store_true",
+                   help="train nothing: replay the policies of the finished benchmark DIR (-o) in SUMO again and update its table")
     p.add_argument("--methods", default=",".join(METHODS), help=f"comma list of {','.join(METHODS)} (default all)")
     p.add_argument("--seeds", type=int, default=5, help="seeds per method (default 5)")
     p.add_argument("--epochs", type=int, default=100, help="training epochs per method and seed (default 100)")
@@ -671,6 +733,10 @@ def _scenario_replayable(scenario: Path, sample_factor: float | None) -> bool:
 
 
 def _run(args) -> int:
+    if args.rescore:
+        return _run_rescore(args)
+    if args.scenario is None:
+        raise ConfigError("benchmark: give a SCENARIO (a bundled scenario folder or a model file), or --rescore -o DIR")
     cfg = BenchmarkConfig(
         methods=tuple(m.strip() for m in args.methods.split(",") if m.strip()), seeds=args.seeds, epochs=args.epochs,
         eval_runs=args.eval_runs, eval_every=args.eval_every, final_runs=args.final_runs,
@@ -687,9 +753,7 @@ def _run(args) -> int:
         if runs == 0:
             print(f"{args.scenario}: no SUMO or MATSim scenario behind it; sumo_score stays null (import it from one to score in SUMO)",
                   file=sys.stderr)
-    sumo = None if runs == 0 else SumoScoring(
-        runs=runs, seed=args.sumo_seed, workers=args.workers, backend=args.backend, ray_address=args.ray_address,
-        timeout_s=args.sumo_timeout, end_s=args.sumo_end)
+    sumo = None if runs == 0 else _sumo_scoring(args, runs)
     t0 = time.perf_counter()
     res = benchmark(args.scenario, args.output, cfg, sample_factor=args.sample_factor, progress=not args.no_progress, jobs=args.jobs,
                     sumo=sumo)
@@ -698,4 +762,22 @@ def _run(args) -> int:
               f"converged in {m['epochs_to_converge']:.1f} epochs, {m['wall_s']:.1f} s per seed"
               + ("" if m["sumo_score"] is None else f", SUMO score {m['sumo_score']:.3f}"))
     print(f"{res.out_dir}: wrote {', '.join(res.outputs)} in {time.perf_counter() - t0:.0f} s")
+    return 0
+
+
+def _sumo_scoring(args, runs: int) -> SumoScoring:
+    return SumoScoring(runs=runs, seed=args.sumo_seed, workers=args.workers, backend=args.backend, ray_address=args.ray_address,
+                       timeout_s=args.sumo_timeout, end_s=args.sumo_end)
+
+
+def _run_rescore(args) -> int:
+    if args.scenario is not None:
+        raise ConfigError(f"--rescore replays the policies of -o {args.output}; drop the SCENARIO '{args.scenario}'")
+    if args.sumo_runs == 0 or args.no_replay:
+        raise ConfigError("--rescore replays in SUMO; drop --sumo-runs 0 / --no-replay")
+    t0 = time.perf_counter()
+    res = rescore(args.output, _sumo_scoring(args, args.sumo_runs or 5), progress=not args.no_progress)
+    for name, m in res.table["methods"].items():
+        print(f"{name}: SUMO score {m['sumo_score']}, SUMO TRPE per individual {m['sumo_trpe_per_agent']}")
+    print(f"{res.out_dir}: rewrote {', '.join(res.outputs)} in {time.perf_counter() - t0:.0f} s")
     return 0

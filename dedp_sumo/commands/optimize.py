@@ -175,21 +175,12 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
         if carried and all(k in fallen for k in carried):
             omitted.append("routes.rou.xml")
         else:
-            from dedp_sumo.replay.sumo_outputs import assign_routes, departure_times, write_routes
+            from dedp_sumo.replay.sumo_outputs import write_routes_from_tables
 
             learned_deps = "departures" in opt.config.controls and "departures" not in fallen
-            curve = tables["planned_curve"] if learned_deps and tables["planned_curve"] is not None else None
-            deps = departure_times(model, curve) if curve is not None else {}
-            split = tables["split"]
-            iv = tables["route_interval_s"]
-
-            def split_at(di: int, t: float) -> dict[int, float]:
-                k = int(np.clip((t - model.time.begin_s) // iv, 0, split.shape[1] - 1))
-                return {e: float(split[e, k]) for e in model.diverges[di].events}
-
             # fallen-back routes: every leg keeps the demand's own route
-            routes = {} if "routes" in fallen else assign_routes(model, split_at, deps)
-            write_routes(model, deps, routes, run_dir / "routes.rou.xml", _id_map(model_file, model))
+            write_routes_from_tables(model, tables, run_dir / "routes.rou.xml", _id_map(model_file, model),
+                                     departures=learned_deps, routes="routes" not in fallen)
             written.append("routes.rou.xml")
     for name in omitted:
         (run_dir / name).unlink(missing_ok=True)  # a stale file would be replayed as dedp

@@ -19,6 +19,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from dedp_sumo.atomic import atomic_write
+from dedp_sumo.importers.matsim_to_sumo import stop_lane, sumo_lanes
 from dedp_sumo.model.core import Model
 
 
@@ -109,8 +110,9 @@ class _Router:
             if e.kind == "move":
                 self.pred[e.dst].append(e.src)
         self.toward: dict[int, dict[int, int]] = {}  # destination -> {location: next hop}
+        self.cost: dict[int, dict[int, float]] = {}  # destination -> {location: free-flow time to it}
 
-    def _tree(self, b: int) -> dict[int, int]:
+    def _tree(self, b: int) -> tuple[dict[int, int], dict[int, float]]:
         locs = self.model.locations
         # the cost of a path is the free-flow time of every link it enters
         dist = {b: 0.0}
@@ -125,12 +127,22 @@ class _Router:
                 if nd < dist.get(u, math.inf):
                     dist[u], nxt[u] = nd, v
                     heapq.heappush(pq, (nd, u))
-        return nxt
+        return nxt, dist
 
-    def path(self, a: int, b: int) -> list[int] | None:
+    def _towards(self, b: int) -> dict[int, int]:
         tree = self.toward.get(b)
         if tree is None:
-            tree = self.toward[b] = self._tree(b)
+            tree, self.cost[b] = self._tree(b)
+            self.toward[b] = tree
+        return tree
+
+    def distance(self, a: int, b: int) -> float:
+        """Free-flow time from location ``a`` (leaving it) to ``b``; inf if unreachable."""
+        self._towards(b)
+        return self.cost[b].get(a, math.inf)
+
+    def path(self, a: int, b: int) -> list[int] | None:
+        tree = self._towards(b)
         if a not in tree:
             return None
         p = [a]
@@ -150,6 +162,15 @@ def assign_routes(model: Model, split_at, dep_times: dict[tuple[int, int], float
     ``split_at(diverge, time_s) -> {event index: share}``.  Allocation is
     deterministic (largest remaining deficit), so the route file is reproducible and
     its shares match the policy's as closely as whole vehicles allow.
+
+    The model's splits are shares of all the traffic at a diverge, whatever its
+    destination.  A vehicle takes a branch only if the branch is *efficient* for its
+    own destination in Dial's sense: it brings the vehicle closer to it (in free-flow
+    time), or it is the leg's own next link.  The shares are renormalised over those
+    branches.  So a diverted vehicle's distance to its destination only decreases,
+    and a split cannot send it round a loop.  Without that rule, a city's splits sent
+    vehicles round the same blocks dozens of times: median routes 10 times the planned
+    ones, and a SUMO day that did not finish.
     """
     router = _Router(model)
     locs = model.locations
@@ -175,11 +196,16 @@ def assign_routes(model: Model, split_at, dep_times: dict[tuple[int, int], float
                 nxt = route[i] if i < len(route) else None
                 if di is not None and nxt is not None and diversions < MAX_DIVERSIONS:
                     shares = split_at(di, t)
-                    cnt = assigned[(di, int(t // 900))]
-                    n = sum(cnt.values()) + 1
-                    ev = max(shares, key=lambda e: shares[e] * n - cnt[e])
-                    cnt[ev] += 1
-                    choice = model.events[ev].dst
+                    here = router.distance(cur, target)
+                    allowed = [e for e in shares if model.events[e].dst == nxt or router.distance(model.events[e].dst, target) < here]
+                    total = sum(shares[e] for e in allowed)
+                    choice = nxt
+                    if len(allowed) > 1 and total > 0:
+                        cnt = assigned[(di, int(t // 900))]
+                        n = sum(cnt[e] for e in allowed) + 1
+                        ev = max(allowed, key=lambda e: shares[e] / total * n - cnt[e])
+                        cnt[ev] += 1
+                        choice = model.events[ev].dst
                     if choice != nxt:
                         tail = router.path(choice, target)
                         if tail is not None:
@@ -205,6 +231,17 @@ def write_routes(model: Model, dep_times, routes, path: Path, id_map: dict[str, 
     locs = model.locations
     edge = lambda i: (id_map or {}).get(locs[i].source_id, locs[i].source_id)
     matsim = model.source_format == "matsim"
+    link_of = {l.source_id: l for l in locs if l.is_link}
+
+    def stop_at(source_id: str, ai: int) -> str:
+        e = edge_of(source_id, id_map)
+        link = link_of.get(source_id)
+        if not matsim or link is None:
+            return f"{e}_0"
+        # the lanes matsim_to_sumo gave the edge (the model's capacity is the sample's)
+        cap_vph = link.flow_capacity_vps * 3600.0 / model.sample_factor
+        return stop_lane(e, ai, sumo_lanes(cap_vph, link.lanes))
+
     vehicles = []
     for ai, ag in enumerate(model.agents):
         edges: list[str] = []
@@ -219,7 +256,7 @@ def write_routes(model: Model, dep_times, routes, path: Path, id_map: dict[str, 
             edges += r
             if k + 1 < len(ag.legs):
                 nxt_dep = dep_times.get((ai, k + 1))
-                stops.append((edge_of(locs[ag.activities[k + 1].facility].source_id, id_map), ag.activities[k + 1].type, nxt_dep))
+                stops.append((stop_at(locs[ag.activities[k + 1].facility].source_id, ai), ag.activities[k + 1].type, nxt_dep))
         if not edges:
             continue
         depart = dep_times.get((ai, 0), ag.legs[0].dep_s or model.time.begin_s)
@@ -227,7 +264,7 @@ def write_routes(model: Model, dep_times, routes, path: Path, id_map: dict[str, 
         extra = ""
         if matsim:
             start_len = locs[ag.activities[0].facility].source_id
-            length = next((l.length_m for l in locs if l.is_link and l.source_id == start_len), None)
+            length = link_of[start_len].length_m if start_len in link_of else None
             extra = f' departPos="{length:.2f}" arrivalPos="max"' if length else ' arrivalPos="max"'
         vehicles.append((depart, ag.id, edges, stops, extra))
     vehicles.sort(key=lambda v: (v[0], v[1]))
@@ -235,9 +272,9 @@ def write_routes(model: Model, dep_times, routes, path: Path, id_map: dict[str, 
     for depart, vid, edges, stops, extra in vehicles:
         lines.append(f"    <vehicle id={quoteattr(vid)} depart=\"{depart:.2f}\" departLane=\"best\"{extra}>")
         lines.append(f"        <route edges={quoteattr(' '.join(edges))}/>")
-        for e, act, until in stops:
+        for lane, act, until in stops:
             u = f' until="{until:.2f}"' if until is not None else ' duration="0"'
-            lines.append(f"        <stop lane={quoteattr(e + '_0')} parking=\"true\" actType={quoteattr(act)}{u}/>")
+            lines.append(f"        <stop lane={quoteattr(lane)} parking=\"true\" actType={quoteattr(act)}{u}/>")
         lines.append("    </vehicle>")
     lines.append("</routes>")
     with atomic_write(path) as fh:
@@ -246,3 +283,24 @@ def write_routes(model: Model, dep_times, routes, path: Path, id_map: dict[str, 
 
 def edge_of(source_id: str, id_map: dict[str, str] | None) -> str:
     return (id_map or {}).get(source_id, source_id)
+
+
+def write_routes_from_tables(model: Model, tables: dict, path: Path, id_map: dict[str, str] | None = None, *,
+                             departures: bool = True, routes: bool = True) -> None:
+    """``routes.rou.xml`` for a policy's tables (layout of
+    :func:`dedp_sumo.optim.export.policy_tables`): the departure times of its
+    ``planned_curve`` (when ``departures``; else the plans' own) and routes drawn from
+    its ``split`` per route interval (when ``routes``; else every leg keeps the
+    demand's own route)."""
+    curve = tables.get("planned_curve") if departures else None
+    deps = departure_times(model, np.asarray(curve)) if curve is not None else {}
+    assigned = {}
+    if routes:
+        split, iv = np.asarray(tables["split"]), float(tables["route_interval_s"])
+
+        def split_at(di: int, t: float) -> dict[int, float]:
+            k = int(np.clip((t - model.time.begin_s) // iv, 0, split.shape[1] - 1))
+            return {e: float(split[e, k]) for e in model.diverges[di].events}
+
+        assigned = assign_routes(model, split_at, deps)
+    write_routes(model, deps, assigned, path, id_map)

@@ -4,11 +4,11 @@
     <vType id="car" vClass="passenger"/>
     <vehicle id="3" type="car" depart="21840.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57720.00" actType="w" parking="true"/>
+        <stop lane="20_2" until="57720.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="10" type="car" depart="21960.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="55800.00" actType="w" parking="true"/>
+        <stop lane="20_9" until="55800.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="21" type="car" depart="22380.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
@@ -16,15 +16,15 @@
     </vehicle>
     <vehicle id="6" type="car" depart="22440.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57060.00" actType="w" parking="true"/>
+        <stop lane="20_5" until="57060.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="44" type="car" depart="22680.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58140.00" actType="w" parking="true"/>
+        <stop lane="20_3" until="58140.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="35" type="car" depart="22800.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="55800.00" actType="w" parking="true"/>
+        <stop lane="20_14" until="55800.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="1" type="car" depart="22860.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
@@ -32,115 +32,115 @@
     </vehicle>
     <vehicle id="14" type="car" depart="23280.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56340.00" actType="w" parking="true"/>
+        <stop lane="20_13" until="56340.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="32" type="car" depart="23400.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="59400.00" actType="w" parking="true"/>
+        <stop lane="20_11" until="59400.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="39" type="car" depart="23580.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58500.00" actType="w" parking="true"/>
+        <stop lane="20_18" until="58500.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="46" type="car" depart="23640.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56640.00" actType="w" parking="true"/>
+        <stop lane="20_5" until="56640.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="8" type="car" depart="24000.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56220.00" actType="w" parking="true"/>
+        <stop lane="20_7" until="56220.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="34" type="car" depart="24000.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58200.00" actType="w" parking="true"/>
+        <stop lane="20_13" until="58200.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="40" type="car" depart="24060.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57360.00" actType="w" parking="true"/>
+        <stop lane="20_19" until="57360.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="24" type="car" depart="24360.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58380.00" actType="w" parking="true"/>
+        <stop lane="20_3" until="58380.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="11" type="car" depart="24480.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56220.00" actType="w" parking="true"/>
+        <stop lane="20_10" until="56220.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="37" type="car" depart="24540.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56520.00" actType="w" parking="true"/>
+        <stop lane="20_16" until="56520.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="20" type="car" depart="24600.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57780.00" actType="w" parking="true"/>
+        <stop lane="20_19" until="57780.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="38" type="car" depart="24600.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57060.00" actType="w" parking="true"/>
+        <stop lane="20_17" until="57060.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="25" type="car" depart="25380.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56820.00" actType="w" parking="true"/>
+        <stop lane="20_4" until="56820.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="47" type="car" depart="25380.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="55920.00" actType="w" parking="true"/>
+        <stop lane="20_6" until="55920.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="48" type="car" depart="25560.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58020.00" actType="w" parking="true"/>
+        <stop lane="20_7" until="58020.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="31" type="car" depart="25740.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56280.00" actType="w" parking="true"/>
+        <stop lane="20_10" until="56280.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="27" type="car" depart="26280.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56640.00" actType="w" parking="true"/>
+        <stop lane="20_6" until="56640.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="36" type="car" depart="26340.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56640.00" actType="w" parking="true"/>
+        <stop lane="20_15" until="56640.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="7" type="car" depart="26580.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58380.00" actType="w" parking="true"/>
+        <stop lane="20_6" until="58380.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="17" type="car" depart="26580.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58200.00" actType="w" parking="true"/>
+        <stop lane="20_16" until="58200.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="22" type="car" depart="26700.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56040.00" actType="w" parking="true"/>
+        <stop lane="20_1" until="56040.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="26" type="car" depart="26760.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58920.00" actType="w" parking="true"/>
+        <stop lane="20_5" until="58920.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="43" type="car" depart="26760.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56220.00" actType="w" parking="true"/>
+        <stop lane="20_2" until="56220.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="28" type="car" depart="26880.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58620.00" actType="w" parking="true"/>
+        <stop lane="20_7" until="58620.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="42" type="car" depart="27240.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58440.00" actType="w" parking="true"/>
+        <stop lane="20_1" until="58440.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="12" type="car" depart="27840.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57420.00" actType="w" parking="true"/>
+        <stop lane="20_11" until="57420.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="23" type="car" depart="28140.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57480.00" actType="w" parking="true"/>
+        <stop lane="20_2" until="57480.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="2" type="car" depart="28440.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57660.00" actType="w" parking="true"/>
+        <stop lane="20_1" until="57660.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="41" type="car" depart="28440.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
@@ -148,58 +148,58 @@
     </vehicle>
     <vehicle id="5" type="car" depart="29160.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="59100.00" actType="w" parking="true"/>
+        <stop lane="20_4" until="59100.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="15" type="car" depart="29160.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57720.00" actType="w" parking="true"/>
+        <stop lane="20_14" until="57720.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="9" type="car" depart="29280.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57360.00" actType="w" parking="true"/>
+        <stop lane="20_8" until="57360.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="16" type="car" depart="29340.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58140.00" actType="w" parking="true"/>
+        <stop lane="20_15" until="58140.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="30" type="car" depart="29580.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56940.00" actType="w" parking="true"/>
+        <stop lane="20_9" until="56940.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="45" type="car" depart="30120.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56880.00" actType="w" parking="true"/>
+        <stop lane="20_4" until="56880.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="4" type="car" depart="30240.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58560.00" actType="w" parking="true"/>
+        <stop lane="20_3" until="58560.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="13" type="car" depart="30480.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57960.00" actType="w" parking="true"/>
+        <stop lane="20_12" until="57960.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="19" type="car" depart="31020.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="58500.00" actType="w" parking="true"/>
+        <stop lane="20_18" until="58500.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="33" type="car" depart="31440.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57540.00" actType="w" parking="true"/>
+        <stop lane="20_12" until="57540.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="50" type="car" depart="31860.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56340.00" actType="w" parking="true"/>
+        <stop lane="20_9" until="56340.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="49" type="car" depart="31920.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="57720.00" actType="w" parking="true"/>
+        <stop lane="20_8" until="57720.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="18" type="car" depart="32160.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="59100.00" actType="w" parking="true"/>
+        <stop lane="20_17" until="59100.00" actType="w" parking="true"/>
     </vehicle>
     <vehicle id="29" type="car" depart="32220.00" departLane="best" departPos="10000.00" arrivalPos="max">
         <route edges="1 6 15 20 21 22 23 1"/>
-        <stop lane="20_0" until="56040.00" actType="w" parking="true"/>
+        <stop lane="20_8" until="56040.00" actType="w" parking="true"/>
     </vehicle>
 </routes>
