@@ -63,6 +63,10 @@ def build_parser() -> argparse.ArgumentParser:
     imp.add_argument("--end", type=_time, help="simulation end; default from the .sumocfg or 24:00:00")
     imp.add_argument("--step", type=float, default=60.0, help="model time step in seconds (default 60)")
     imp.add_argument("--sample-factor", type=float, default=1.0, help="each modelled individual stands for 1/f vehicles; capacities are scaled by f")
+    imp.add_argument("--route-choice", choices=("destination", "any"), default="destination",
+                     help="which splits optimize may control: 'destination' (default) only where the through traffic is bound "
+                          "for one facility; 'any' the paper's aggregate splits, also where it is bound for several (the model "
+                          "then cannot tell who arrives where)")
     imp.add_argument("-o", "--output", type=Path, required=True, help="model file to write (.json or .json.gz)")
     imp.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
@@ -87,7 +91,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
             model = import_network(
                 args.source, args.output, plans=args.plans, routes=args.routes, begin_s=args.begin,
-                end_s=args.end, step_s=args.step, sample_factor=args.sample_factor,
+                end_s=args.end, step_s=args.step, sample_factor=args.sample_factor, route_choice=args.route_choice,
             )
             s = model.summary()
             if args.json:

@@ -31,6 +31,7 @@ def import_network(
     end_s: float | None = None,
     step_s: float = 60.0,
     sample_factor: float = 1.0,
+    route_choice: str = "destination",
 ) -> Model:
     """Read ``source`` (+ demand), build the model and write it atomically to ``output``."""
     if step_s <= 0:
@@ -41,13 +42,15 @@ def import_network(
 
         if routes:
             raise ConfigError("--routes is for SUMO networks; MATSim demand goes in --plans")
-        model = import_matsim(Path(source), plans, begin_s=begin_s, end_s=end_s, step_s=step_s, sample_factor=sample_factor)
+        model = import_matsim(Path(source), plans, begin_s=begin_s, end_s=end_s, step_s=step_s, sample_factor=sample_factor,
+                              route_choice=route_choice)
     else:
         from dedp_sumo.importers.sumo import import_sumo
 
         if plans is not None:
             raise ConfigError("--plans is for MATSim networks; SUMO demand goes in --routes")
-        model = import_sumo(Path(source), [Path(r) for r in routes], begin_s=begin_s, end_s=end_s, step_s=step_s, sample_factor=sample_factor)
+        model = import_sumo(Path(source), [Path(r) for r in routes], begin_s=begin_s, end_s=end_s, step_s=step_s,
+                            sample_factor=sample_factor, route_choice=route_choice)
     if model.sumo_config and os.path.isabs(model.sumo_config):
         # the model file names its scenario relative to itself (Model.sumo_config)
         model = dataclasses.replace(model, sumo_config=os.path.relpath(model.sumo_config, Path(output).resolve().parent))

@@ -646,6 +646,7 @@ def import_matsim(
     step_s: float = 60.0,
     sample_factor: float = 1.0,
     config: Path | None = None,
+    route_choice: str = "destination",
 ) -> Model:
     """Build the model of a MATSim scenario.  ``plans=None`` imports the network only
     (a model without agents); ``config`` (default: a ``config.xml`` next to the
@@ -680,4 +681,5 @@ def import_matsim(
         origin=str(plans) if plans is not None else str(network),
         sample_factor=sample_factor,
         allow_empty_demand=plans is None,
+        route_choice=route_choice,
     )

@@ -934,6 +934,7 @@ def import_sumo(
     end_s: float | None = None,
     step_s: float = 60.0,
     sample_factor: float = 1.0,
+    route_choice: str = "destination",
 ) -> Model:
     """Read a SUMO scenario (see the module docstring for what is modelled how)."""
     if not (step_s > 0 and math.isfinite(step_s)):
@@ -991,4 +992,5 @@ def import_sumo(
         origin=", ".join(demand_files),
         sample_factor=sample_factor,
         sumo_config=str(sc.config.resolve()) if sc.config else "",
+        route_choice=route_choice,
     )

@@ -11,7 +11,7 @@ from collections import Counter, defaultdict
 from dataclasses import dataclass, replace
 from typing import Iterable, Sequence
 
-from dedp_sumo.errors import DemandError, NetworkImportError
+from dedp_sumo.errors import ConfigError, DemandError, NetworkImportError
 from dedp_sumo.model.graph import diverges as _diverges
 from dedp_sumo.model.core import (
     Activity,
@@ -26,6 +26,10 @@ from dedp_sumo.model.core import (
     SignalPlan,
     TimeGrid,
 )
+
+#: build_model's route_choice values
+ROUTE_CHOICES = ("destination", "any")
+MANY_DESTINATIONS = -1
 
 
 @dataclass(frozen=True)
@@ -85,12 +89,21 @@ def build_model(
     sample_factor: float = 1.0,
     sumo_config: str = "",
     allow_empty_demand: bool = False,
+    route_choice: str = "destination",
 ) -> Model:
     """Build the model; ``origin`` names the demand file for error messages.
 
     ``allow_empty_demand`` admits a network-only model (no agents), e.g. a MATSim
     network imported without plans; otherwise empty demand is a :class:`DemandError`.
+
+    ``route_choice`` says which locations become diverges (controllable splits):
+    ``"destination"`` (default) only those whose through traffic is bound for one
+    facility, ``"any"`` every location with alternatives that still reach all the
+    facilities its traffic is bound for (the paper's aggregate splits; see
+    :func:`dedp_sumo.model.graph.diverges`).
     """
+    if route_choice not in ROUTE_CHOICES:
+        raise ConfigError(f"--route-choice {route_choice}: use one of {', '.join(ROUTE_CHOICES)}")
     # raw pieces name links by their source ids (SUMO edge / MATSim link ids)
     link_index = {l.source_id: i for i, l in enumerate(links)}
     if len(link_index) != len(links):
@@ -121,6 +134,9 @@ def build_model(
     shared: dict[object, object] = {}
     # traversal counts: (location, next location) -> vehicles, from the demand's routes
     transitions: Counter[tuple[int, int]] = Counter()
+    # the destination facility of the traffic that leaves each location for a link
+    # (MANY_DESTINATIONS once there are two): only one-destination splits are safe
+    bound_for: dict[int, int] = {}
     for plan in plans:
         where = f"{origin} <person/vehicle id='{plan.id}'>"
         if len(plan.activities) < 2 or len(plan.legs) != len(plan.activities) - 1:
@@ -148,6 +164,9 @@ def build_model(
             for u, v in zip(chain, chain[1:]):
                 if u != v:
                     transitions[(u, v)] += 1
+            for u in chain[:-2]:  # where the leg still chooses its next link
+                if bound_for.setdefault(u, dst) != dst:
+                    bound_for[u] = MANY_DESTINATIONS
             legs.append(Leg(leg.mode, leg.dep_s, tuple(route)))
         group = ">".join(locations[a.facility].id for a in acts)
         group = shared.setdefault(group, group)
@@ -184,7 +203,8 @@ def build_model(
             events.append(Event(u, v, "transfer", 0.0))
     events = _with_demand_splits(events, transitions, out_total)
     departures, events = _departure_controls(locations, events, agents)
-    diverges, events = _diverges(locations, events, transitions)
+    diverges, events = _diverges(locations, events, transitions,
+                                 one_destination=(lambda u: bound_for.get(u) != MANY_DESTINATIONS) if route_choice == "destination" else None)
     return Model(
         name=name,
         source_format=source_format,

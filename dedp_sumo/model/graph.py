@@ -78,9 +78,18 @@ def _closure(nodes, succ, own):
     return {v: cmask[comp[v]] for v in nodes}, comp
 
 
-def diverges(locations, events, transitions):
+def diverges(locations, events, transitions, one_destination=None):
     """Controllable route choice: among the outgoing events of a location, those whose
-    target still reaches every facility that the location's demand is heading to."""
+    target still reaches every facility that the location's demand is heading to.
+
+    ``one_destination(location) -> bool``, when given, admits only the locations whose
+    through traffic is bound for a single facility.  The model's populations carry no
+    destination, and arrivals leave a link by the demand's fixed fractions, so a split
+    of traffic bound for several facilities lets the model deliver travellers to
+    facilities they are not going to.  On the Berlin-size scenario (748 of 805
+    diverges carry traffic for ten or more facilities) a policy with such splits, which
+    the model valued 56% above the plans, jammed SUMO's city: its routes alone gave
+    15,248 teleports and a score of -78 per agent against the plans' 133."""
     is_link = [l.kind == "link" for l in locations]
     bit = {}
     for i, l in enumerate(locations):
@@ -128,7 +137,7 @@ def diverges(locations, events, transitions):
     ok_cache: dict[tuple[int, int], bool] = {}
     for src in sorted(by_src):
         targets = bound.get(src, 0)
-        if not targets:
+        if not targets or (one_destination is not None and not one_destination(src)):
             continue
         cand = []
         for i in by_src[src]:
