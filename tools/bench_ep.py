@@ -339,6 +339,12 @@ def _run_child(args: list[str], threads: int, timeout: float, extra_env: dict | 
     return json.loads(lines[-1])
 
 
+#: the sweep's models keep the paper's aggregate splits (805 diverges at full size, the
+#: records' model since session 1); the default route choice leaves 6, and the policy's
+#: share of an epoch is small either way
+ROUTE_CHOICE = "any"
+
+
 def _make_models(tmp: Path, fractions: list[float]) -> dict[float, Path]:
     gen = ROOT / "tools" / "make_berlin_size.py"
     out = {}
@@ -347,11 +353,11 @@ def _make_models(tmp: Path, fractions: list[float]) -> dict[float, Path]:
         if f == 1.0 and (d / "network.xml.gz").is_file() and (d / "plans.xml.gz").is_file():
             from dedp_sumo.commands.import_network import import_network
 
-            import_network(d / "network.xml.gz", tmp / "berlin_1.json.gz", plans=d / "plans.xml.gz")
+            import_network(d / "network.xml.gz", tmp / "berlin_1.json.gz", plans=d / "plans.xml.gz", route_choice=ROUTE_CHOICE)
             out[f] = tmp / "berlin_1.json.gz"
             continue
         sub = tmp / f"berlin_{f:g}"
-        subprocess.run([sys.executable, str(gen), "--out", str(sub), "--fraction", repr(f), "--import"], check=True,
+        subprocess.run([sys.executable, str(gen), "--out", str(sub), "--fraction", repr(f), "--import", "--route-choice", ROUTE_CHOICE], check=True,
                        capture_output=True)
         out[f] = sub / "berlin_size.json.gz"
     return out

@@ -426,6 +426,7 @@ def main(argv=None) -> int:
     ap.add_argument("--max-link-m", type=float, default=40.0, help="cut edges into links of at most this length")
     ap.add_argument("--decay-m", type=float, default=1500.0, help="gravity model distance decay d0 (m)")
     ap.add_argument("--import", dest="do_import", action="store_true", help="also write the model berlin_size.json.gz")
+    ap.add_argument("--route-choice", choices=("destination", "any"), default="destination", help="import-network's --route-choice")
     ap.add_argument("--buckets", action="store_true", help="with --import: print the support buckets")
     a = ap.parse_args(argv)
     if not 0 < a.fraction <= 1:
@@ -437,7 +438,8 @@ def main(argv=None) -> int:
     if a.do_import:
         from dedp_sumo.commands.import_network import import_network
 
-        model = import_network(a.out / "network.xml.gz", a.out / "berlin_size.json.gz", plans=a.out / "plans.xml.gz")
+        model = import_network(a.out / "network.xml.gz", a.out / "berlin_size.json.gz", plans=a.out / "plans.xml.gz",
+                               route_choice=a.route_choice)
         s = model.summary()
         meta["model"] = {k: s[k] for k in ("road_links", "facilities", "locations", "events", "agents", "diverges", "steps", "step_s")}
         if a.buckets:
