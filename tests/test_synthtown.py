@@ -162,3 +162,34 @@ def test_exported_routes_stop_on_the_lanes_the_conversion_made(tmp_path):
         assert len(stops) == 50
         assert set(stops) <= lanes_in_net
         assert sorted(set(stops)) == sorted(f"20_{i}" for i in range(20)), f
+
+
+@needs_sumo
+@pytest.mark.sumo
+def test_lanes_follow_capacity_per_hour_whatever_the_capperiod(tmp_path):
+    """capperiod 2 h: 7,200 per period is 3,600 veh/h (2 lanes); permlanes 3 is kept
+    where the capacity needs fewer; the activity's stop uses one of its edge's lanes."""
+    from dedp_sumo.importers.matsim_to_sumo import matsim_to_sumo
+
+    (tmp_path / "network.xml").write_text(
+        '<?xml version="1.0" encoding="utf-8"?>\n<network>\n<nodes>\n'
+        '<node id="1" x="0" y="0"/><node id="2" x="1000" y="0"/><node id="3" x="1000" y="1000"/>\n</nodes>\n'
+        '<links capperiod="02:00:00">\n'
+        '<link id="a" from="1" to="2" length="1000" capacity="7200" freespeed="13.9" permlanes="1" modes="car"/>\n'
+        '<link id="b" from="2" to="3" length="1000" capacity="2000" freespeed="13.9" permlanes="3" modes="car"/>\n'
+        '<link id="c" from="3" to="1" length="1414" capacity="1000" freespeed="13.9" permlanes="1" modes="car"/>\n'
+        '</links>\n</network>\n')
+    (tmp_path / "plans.xml").write_text(
+        '<?xml version="1.0" encoding="utf-8"?>\n<plans>\n<person id="p"><plan selected="yes">\n'
+        '<act type="h" link="a" x="1000" y="0" end_time="08:00:00"/><leg mode="car"><route>2</route></leg>\n'
+        '<act type="w" link="b" x="1000" y="1000" end_time="16:00:00"/><leg mode="car"><route>3 1</route></leg>\n'
+        '<act type="h" link="a" x="1000" y="0"/>\n</plan></person>\n</plans>\n')
+    cfg = matsim_to_sumo(tmp_path / "network.xml", tmp_path / "plans.xml", tmp_path / "out", "tiny")
+    edges = {el.get("id"): el for ev, el in safexml.iter_elements(tmp_path / "out" / "tiny.net.xml")
+             if ev == "end" and el.tag == "edge" and el.get("function") != "internal"}
+    assert {e: sum(1 for c in el if c.tag == "lane") for e, el in edges.items()} == {"a": 2, "b": 3, "c": 1}
+    assert not list((tmp_path / "out").glob(".*"))  # the lanes-rewritten input is cleaned up
+    (stop,) = [el for ev, el in safexml.iter_elements(tmp_path / "out" / "tiny.rou.xml") if ev == "end" and el.tag == "stop"]
+    assert stop.get("lane") in {"b_0", "b_1", "b_2"}
+    s = run_sumo(cfg, tmp_path)
+    assert (s["Inserted"], s["arrived"]) == (1, 1)
