@@ -189,3 +189,19 @@ def test_ctrl_c_leaves_a_checkpoint_that_resume_continues(tmp_path):
     resumed = [r["value"] for r in csv.DictReader(open(run / "training.csv"))]
     reference = [r["value"] for r in csv.DictReader(open(ref / "training.csv"))]
     assert resumed == reference and len(resumed) == n
+
+
+def test_steady_slow_progress_is_not_convergence():
+    """The stop rule: a window's gain below the tolerance is convergence only once it is a
+    small share of the gain so far; the values are those measured on SynthTown."""
+    m = parallel_routes_model(n_agents=50, steps=10)
+    opt = EPOptimizer(m, OptimizeConfig())
+    at = lambda vals: setattr(opt, "history", [{"epoch": i, "value": v} for i, v in enumerate(vals)]) or opt.converged()
+    # Adam lr 1.0 (optimize's defaults): 13252 -> 13738.6 at epoch 11 -> 13750.9 at epoch 21
+    adam = list(np.linspace(13252.3, 13738.6, 12)) + list(np.linspace(13738.6, 13750.9, 11))[1:]
+    assert at(adam) and not at(adam[:-1] + [13755.0])
+    # the EM step with relaxation 2: +0.28 per epoch from the start, below the tolerance
+    em = [13252.3 + 0.28 * i for i in range(11)]
+    assert not at(em)
+    # a flat history (nothing to gain) and a falling one stop
+    assert at([100.0] * 11) and at([100.0 - i for i in range(11)])

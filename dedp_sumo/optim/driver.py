@@ -54,6 +54,10 @@ class OptimizeConfig:
     departure_interval_s: float | None = None
     converge_window: int = 10
     converge_tol: float = 1e-3  # relative gain over the window, per agent and episode
+    #: ... and the window's gain is at most this share of the gain since epoch 0: slow,
+    #: steady progress (the EM step on SynthTown: +0.3 per epoch from the start) is no
+    #: convergence
+    converge_share: float = 0.05
 
     def validate(self) -> None:
         bad = [c for c in self.controls if c not in CONTROLS]
@@ -198,9 +202,10 @@ class EPOptimizer:
         w = self.config.converge_window
         if len(self.history) <= w:
             return False
-        now, before = self.history[-1]["value"], self.history[-1 - w]["value"]
+        now, before, first = self.history[-1]["value"], self.history[-1 - w]["value"], self.history[0]["value"]
         scale = max(abs(before), self.population)
-        return (now - before) / scale < self.config.converge_tol
+        gain = now - before
+        return gain / scale < self.config.converge_tol and gain <= self.config.converge_share * max(now - first, 0.0)
 
     # -- checkpoints -------------------------------------------------------------
     def state_dict(self) -> dict:
