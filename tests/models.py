@@ -44,3 +44,23 @@ def signal_model(n_a=40, n_b=20, steps=60, step_s=10.0, cap=0.5):
                                                 (RawLeg("car", 0.0, ("b", "c")),)) for i in range(n_b)]
     return build_model(name="signal", source_format="test", source_files=["signal"], links=links, movements=mv, plans=plans,
                        signals=[sp], time=TimeGrid(0.0, step_s, steps), scoring=Scoring())
+
+
+#: MATSim's default home and work parameters, as the importer assumes them without a config
+HOME = ActivityParams("home", typical_duration_s=12 * 3600.0, minimal_duration_s=8 * 3600.0)
+WORK = ActivityParams("work", typical_duration_s=8 * 3600.0, opening_s=7 * 3600.0, closing_s=18 * 3600.0,
+                      latest_start_s=9 * 3600.0, minimal_duration_s=6 * 3600.0)
+
+
+def commute_model(n_agents=3, steps=144, step_s=600.0, home_end_s=7.5 * 3600, work_end_s=16 * 3600, cap=1.0,
+                  scoring=None):
+    """home@h -> a -> work@w -> b -> home@h, a whole day: home-work-home plans."""
+    links = [link(i, 1200.0, 10.0, cap, storage=50) for i in ("h", "a", "w", "b")]
+    mv = [RawMovement("h", "a"), RawMovement("a", "w"), RawMovement("w", "b"), RawMovement("b", "h")]
+    plans = [RawPlan(f"p{i}", (RawActivity("home", "h", end_s=home_end_s), RawActivity("work", "w", end_s=work_end_s),
+                               RawActivity("home", "h")),
+                     (RawLeg("car", home_end_s, ("a", "w")), RawLeg("car", work_end_s, ("b", "h"))))
+             for i in range(n_agents)]
+    sc = scoring or Scoring(activities=(HOME, WORK))
+    return build_model(name="commute", source_format="test", source_files=["commute"], links=links, movements=mv,
+                       plans=plans, signals=[], time=TimeGrid(0.0, step_s, steps), scoring=sc)

@@ -108,15 +108,15 @@ def test_prefix_acceptance_tables_on_random_marginals():
 
 
 def test_bucket_ladder_changes_only_the_padding():
-    """Padded states carry no probability: the 4, 6, 8, 12, ... ladder and the
-    power-of-two one give the same value and gradient (float64, 1e-10 relative),
-    with fewer kernel entries."""
+    """Padded states carry no probability: the 4, 6, 8, 12, ... ladder, the
+    power-of-two one and buckets fitted to their members' largest support give the
+    same value and gradient (float64, 1e-10 relative), with fewer kernel entries."""
     from dedp_sumo.inference.compiled import _bucket_sizes
 
     model = parallel_routes_model(n_agents=20, cap_fast=0.3, cap_slow=0.15, steps=30, step_s=5.0)
     out = {}
-    for ladder in ("pow2", "pow1.5"):
-        cm = compile_model(model, dtype=F64, bucket_ladder=ladder)
+    for ladder in ("pow2", "pow1.5", "fit"):
+        cm = compile_model(model, dtype=F64, bucket_ladder="pow1.5" if ladder == "fit" else ladder, fit_buckets=ladder == "fit")
         pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long)
         eng = Engine(cm, pos, compile=False)
         pol = TablePolicy(ControlMap(model, cm, ("departures", "routes"), route_interval_s=50.0, departure_interval_s=25.0))
@@ -125,10 +125,11 @@ def test_bucket_ladder_changes_only_the_padding():
         v.backward()
         g = torch.cat([p.grad.flatten() for p in pol.parameters() if p.grad is not None])
         out[ladder] = (float(v.detach()), g, cm.kernel_entries, sorted({b.size for b in cm.buckets}))
-    (v2, g2, n2, s2), (v15, g15, n15, s15) = out["pow2"], out["pow1.5"]
-    assert s2 != s15 and n15 < n2
-    assert abs(v15 - v2) <= 1e-10 * abs(v2)
-    assert g2.abs().max() > 1e-6 and (g15 - g2).abs().max() <= 1e-10 * g2.abs().max()
+    (v2, g2, n2, s2), (v15, g15, n15, s15), (vf, gf, nf, sf) = out["pow2"], out["pow1.5"], out["fit"]
+    assert s2 != s15 != sf and nf < n15 < n2
+    for v, g in ((v15, g15), (vf, gf)):
+        assert abs(v - v2) <= 1e-10 * abs(v2)
+        assert g2.abs().max() > 1e-6 and (g - g2).abs().max() <= 1e-10 * g2.abs().max()
     assert list(_bucket_sizes(torch.arange(0, 26).numpy(), "pow1.5")) == [4] * 4 + [6] * 2 + [8] * 2 + [12] * 4 + [16] * 4 + [24] * 8 + [32] * 2
 
 

@@ -117,7 +117,8 @@ def test_synthtown_learning_rises_converges_and_spreads_routes():
 
     st = REPO / "networks" / "synthtown"
     m = import_matsim(st / "network.xml", st / "plans.xml", sample_factor=0.2, step_s=120.0)
-    opt = EPOptimizer(m, OptimizeConfig(lr=0.5, inference="meanfield", controls=("departures", "routes"), epochs=10))
+    opt = EPOptimizer(m, OptimizeConfig(lr=0.5, inference="meanfield", controls=("departures", "routes"), epochs=10,
+                                        reward="linear"))
     opt.run()
     vals = [h["value"] / 50 for h in opt.history]
     assert all(b >= a - 0.05 for a, b in zip(vals, vals[1:])), vals  # rises (no drop beyond noise)

@@ -408,3 +408,16 @@ def test_dtd_url_is_never_fetched(nets, tmp_path, capsys):
 
 def test_error_classes_are_input_errors():
     assert issubclass(DemandError, InputError)
+
+
+def test_import_warns_when_the_step_cannot_resolve_the_links(tmp_path, capsys):
+    """The grid's trips cross 5.4 links of 14 s each: at 60 s steps the model needs 5.4
+    min for a 1.2 min trip, and import-network says so; at 10 s it does not warn."""
+    cfg = GRID / "grid.sumocfg"
+    rc, out, err = run_cli(["import-network", cfg, "-o", tmp_path / "g60.json.gz"], capsys)
+    assert rc == 0 and "warning: a trip crosses 5.4 links" in err and "at least 5.4 min in the model against 1.2 min" in err
+    assert len(err.strip().splitlines()) == 1
+    rc, out, err = run_cli(["import-network", cfg, "--step", "10", "-o", tmp_path / "g10.json.gz", "--json"], capsys)
+    assert rc == 0 and err == ""
+    res = json.loads(out)["resolution"]
+    assert res["links_shorter_than_step"] == 0 and res["leg_model_min_s_mean"] < res["leg_free_flow_s_mean"]

@@ -12,7 +12,7 @@ and torch.compile starts cold from an empty inductor cache):
 * steps: the full scenario with its day cut into ``--steps`` steps (default 180,
   360, 720; 1,440 is the full point), i.e. ``TimeGrid(begin, horizon / H, H)``.
 
-Per point: ``EPOptimizer(model, OptimizeConfig())``; the **warm-up** epoch
+Per point: ``EPOptimizer(model, OptimizeConfig(reward="linear"))``; the **warm-up** epoch
 (``opt.epoch()`` number 0: torch.compile of the step core, the message refresh of
 ``ep_sweeps`` forward-backward sweeps, the differentiable objective and its
 backward); then ``--epochs`` **timed** epochs (numbers 1.., which do not refresh the
@@ -43,7 +43,8 @@ supports), the policy and the optimizer step are left out, so this is a lower bo
 of the work, good for comparing with the machine's ``torch.matmul`` rate.
 
 SynthTown (``networks/synthtown`` imported with ``--sample-factor 0.2``) is run to
-convergence with ``EPOptimizer(model, OptimizeConfig()).run()`` (stopped after
+convergence with ``EPOptimizer(model, OptimizeConfig()).run()``, ``optimize``'s
+defaults (the duration reward since it exists; stopped after
 ``--synthtown-max-s`` seconds if it has not converged by then).
 
 ``--parts`` picks what runs: ``sweep`` (the seven size points, about 23 min here),
@@ -137,7 +138,9 @@ def child(model_path: str, steps: int | None, epochs: int, threads: int, profile
     model = _with_steps(load_model(model_path), steps)
     load_s = time.perf_counter() - t
     rss_loaded = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    cfg = OptimizeConfig()
+    # the linear reward, as when the recorded sweep ran (the duration score adds three
+    # [facilities] vector ops per step)
+    cfg = OptimizeConfig(reward="linear")
     t = time.perf_counter()
     opt = EPOptimizer(model, cfg)
     init_s = time.perf_counter() - t
@@ -254,7 +257,7 @@ def child_synthtown(max_s: float, threads: int) -> dict:
     h = opt.history
     return {
         "scenario": "synthtown", "sample_factor": 0.2, "locations": len(model.locations), "agents": len(model.agents),
-        "steps": model.time.steps, "epochs": len(h), "wall_s": round(wall, 2), "converged": opt.converged(),
+        "steps": model.time.steps, "reward": opt.reward, "epochs": len(h), "wall_s": round(wall, 2), "converged": opt.converged(),
         "stopped_at_wall_limit": stopped, "max_epochs": cfg.max_epochs,
         "first_epoch_s": round(h[0]["wall_s"], 3) if h else None,
         "median_epoch_s": round(sorted(x["wall_s"] for x in h[1:])[len(h[1:]) // 2], 3) if len(h) > 1 else None,
@@ -451,7 +454,7 @@ def main(argv=None) -> int:
     old = json.loads(a.out.read_text()) if a.merge and a.out.is_file() else None
     doc = {
         "figure": "ep_epoch", "machine": _machine(a.threads), "commit": commit(),
-        "config": "OptimizeConfig() defaults: table policy, adam, EP with ep_refresh=10, ep_sweeps=2, float32, cpu; "
+        "config": "sweep: OptimizeConfig(reward='linear'), else the defaults: table policy, adam, EP with ep_refresh=10, ep_sweeps=2, float32, cpu; "
                   "compiled step core (activation_memory_budget=0, no wrapper asserts), prefix-sum acceptance, "
                   "bucket ladder 4, 6, 8, 12, 16, ... for full kernels",
         "flops_formula": f"{PASSES} * H * (sum_exact 2 * {FLOPS_PER_ENTRY} * n S^2 + sum_binomial {FLOPS_PER_PMF_ENTRY} * n S + {FLOPS_PER_ACCEPT_ENTRY} * acceptance entries)",

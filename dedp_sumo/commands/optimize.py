@@ -23,7 +23,7 @@ import torch
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError, ModelFormatError
 from dedp_sumo.model.io import load_model
-from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
+from dedp_sumo.optim.driver import REWARDS, EPOptimizer, OptimizeConfig
 from dedp_sumo.optim.export import policy_tables, save_policy
 from dedp_sumo.optim.fallback import MIN_GAIN_S_PER_AGENT
 from dedp_sumo.optim.policies import CONTROLS
@@ -65,10 +65,13 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
     run_dir = Path(run_dir)
     if resume:
         state = _load_checkpoint(run_dir)
-        saved = OptimizeConfig(**{k: tuple(v) if k == "controls" else v for k, v in state["config"].items()})
+        # checkpoints from before --reward optimized the linear reward
+        saved = OptimizeConfig(**{"reward": "linear", **{k: tuple(v) if k == "controls" else v for k, v in state["config"].items()}})
         for k in ("controls", "policy", "method", "inference", "objective", "seed", "route_interval_s", "signal_interval_s"):
             if getattr(saved, k) != getattr(config, k):
                 raise ConfigError(f"--resume: {k} was {getattr(saved, k)!r} in {run_dir / CHECKPOINT}, now {getattr(config, k)!r}; use the same options")
+        if config.reward is not None and config.reward != saved.reward:
+            raise ConfigError(f"--resume: reward was {saved.reward!r} in {run_dir / CHECKPOINT}, now {config.reward!r}; use the same options")
         config = replace(saved, epochs=config.epochs, max_epochs=config.max_epochs, device=config.device)
     elif (run_dir / CHECKPOINT).exists():
         raise ConfigError(f"{run_dir}: holds a run already; pass --resume to continue it or choose another -o")
@@ -186,7 +189,7 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
         (run_dir / name).unlink(missing_ok=True)  # a stale file would be replayed as dedp
     doc = {"model_file": model_file, "epochs": opt.epoch_index, "value": opt.history[-1]["value"] if opt.history else None,
            "value_per_agent": (opt.history[-1]["value"] / opt.population) if opt.history else None,
-           "config": asdict(opt.config), "outputs": written}
+           "reward": opt.reward, "config": asdict(opt.config), "outputs": written}
     if decision is not None:
         doc["fallback"] = {**decision.to_json(), "omitted": omitted}
     with atomic_write(run_dir / "run.json") as fh:
@@ -222,7 +225,7 @@ def _plot_training(opt: EPOptimizer, path: Path) -> None:
     ax.plot(ep, val, marker="." if len(ep) < 50 else None)
     ax.set_xlabel("epoch")
     ax.set_ylabel("total reward per episode, per agent")
-    ax.set_title(f"EP optimizer: {opt.model.name}")
+    ax.set_title(f"EP optimizer: {opt.model.name} ({opt.reward} reward)")
     ax.grid(alpha=0.3)
     save_png(fig, path)
 
@@ -240,6 +243,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--inference", choices=("ep", "meanfield"), default="ep")
     p.add_argument("--objective", choices=("finite", "discounted"), default="finite")
     p.add_argument("--gamma", type=float, default=1.0, help="discount factor for --objective discounted")
+    p.add_argument("--reward", choices=REWARDS, default=OptimizeConfig.reward,
+                   help="durations: Charypar-Nagel's log score of each facility's mean activity duration inside opening "
+                        "hours (default with activity plans and --method adam); linear: presence in fixed activity "
+                        "windows (the paper's reward; default with --method em or --objective discounted)")
     p.add_argument("--route-interval", type=float, default=900.0, help="seconds per route-split control interval")
     p.add_argument("--signal-interval", type=float, default=900.0, help="seconds per signal control interval")
     p.add_argument("--fallback-margin", type=float, default=MIN_GAIN_S_PER_AGENT, metavar="SECONDS",
@@ -256,7 +263,7 @@ def _run(args) -> int:
     cfg = OptimizeConfig(
         controls=tuple(c.strip() for c in args.controls.split(",") if c.strip()), policy=args.policy, epochs=args.epochs,
         max_epochs=args.max_epochs, seed=args.seed, device=args.device, method=args.method, lr=args.lr,
-        inference=args.inference, objective=args.objective, gamma=args.gamma, route_interval_s=args.route_interval,
+        inference=args.inference, objective=args.objective, gamma=args.gamma, reward=args.reward, route_interval_s=args.route_interval,
         signal_interval_s=args.signal_interval,
     )
     if args.fallback_margin < 0:

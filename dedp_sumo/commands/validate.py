@@ -239,6 +239,7 @@ def validate(
         "fidelity": fid,
         "failed": failed,
         "model_value_per_agent": info.meta.get("value_per_agent"),
+        "model_reward": info.meta.get("reward", "linear"),
         "model_reward_per_agent": predicted_reward,
         "per_run": [{"policy": r.policy, "seed": r.seed, "ok": r.ok, "reason": r.reason, "wall_s": r.wall_s, "metrics": r.metrics}
                     for r in results],

@@ -8,6 +8,7 @@ per-location vectors use the bucketed order; ``order`` maps back to model indice
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -127,11 +128,13 @@ def _bucket_sizes(K: np.ndarray, ladder: str = "pow2") -> np.ndarray:
 
 #: the default bucket ladder (see _bucket_sizes)
 BUCKET_LADDER = "pow1.5"
+#: full-kernel buckets take their members' largest support, not the ladder's size
+FIT_FULL_BUCKETS = os.environ.get("DEDP_FIT_BUCKETS", "1") not in ("0", "false", "no")
 
 
 def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.float32,
                   binomial_facility_states: int | None = BINOMIAL_FACILITY_STATES,
-                  bucket_ladder: str | None = None) -> CompiledModel:
+                  bucket_ladder: str | None = None, fit_buckets: bool | None = None) -> CompiledModel:
     """``binomial_facility_states``: facilities whose support, rounded up to a power of
     two, has at least this many states carry a
     Binomial(K, m / K) marginal instead of a free one (``None``: every location exact).
@@ -162,6 +165,11 @@ def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.
     for size, fam_binom in sorted({(int(sizes[i]), bool(binom[i])) for i in range(M)}):
         n = int(((sizes == size) & (binom == fam_binom)).sum())
         Kb = torch.as_tensor(K[order[start:start + n]], device=dev)
+        if not fam_binom and (FIT_FULL_BUCKETS if fit_buckets is None else fit_buckets):
+            # the ladder groups the locations; a full kernel needs only its members'
+            # largest support (SynthTown: every link holds at most the 50 people, so 51
+            # states instead of the ladder's 64: 37% fewer kernel entries)
+            size = max(4, int(Kb.max()) + 1)
         s = torch.arange(size, device=dev)
         kk, ss = s[:, None], s[None, :]
         thin = lg(kk) - lg(ss) - lg((kk - ss).clamp(min=0))

@@ -8,7 +8,8 @@
   [0, 1] (the duality needs a non-negative reward) and the other components' terms,
   constant in this location's count, are added as in the paper's mixture over (T, m).
 * :func:`ep_value` is the objective (finite horizon, or discounted with the length
-  prior q(T) = (1 - gamma) gamma^T) as a differentiable torch scalar; its autograd
+  prior q(T) = (1 - gamma) gamma^T; with :class:`ActivityScore`, the duration-based
+  Charypar-Nagel score of the whole day) as a differentiable torch scalar; its autograd
   gradient is the exact gradient of the EP objective.  Steps are checkpointed in
   chunks so memory stays O(M S H) for the marginals alone.
 
@@ -24,6 +25,7 @@ import os
 from dataclasses import dataclass
 from typing import Callable
 
+import numpy as np
 import torch
 from torch.utils.checkpoint import checkpoint
 
@@ -37,6 +39,7 @@ from dedp_sumo.inference.kernel import (
     propagate_transposed,
     event_index,
 )
+from dedp_sumo.model.reward import ActivityTerms
 
 log = logging.getLogger(__name__)
 
@@ -49,19 +52,82 @@ torch.set_flush_denormal(True)
 Policy = Callable[[int, torch.Tensor, torch.Tensor], StepControls]
 
 
+def performing_score(terms: ActivityTerms, hours: torch.Tensor) -> torch.Tensor:
+    """``g(d)`` per facility for mean durations ``d`` in hours: the log utility of
+    :func:`dedp_sumo.model.scoring.performing_utility` (linear below t0) plus the
+    early-departure penalty below the minimal duration."""
+    typ, t0, mind = (torch.as_tensor(a, dtype=hours.dtype, device=hours.device)
+                     for a in (terms.typical_h, terms.zero_h, terms.minimal_h))
+    d = hours.clamp(min=0.0)
+    log_part = terms.performing * typ * torch.log(torch.maximum(d, t0) / t0)
+    below = -terms.performing * typ / t0 * (t0 - d).clamp(min=0.0)
+    return log_part + below + terms.early_departure * (mind - d).clamp(min=0.0)
+
+
+class ActivityScore:
+    """The duration-based reward (:class:`dedp_sumo.model.reward.ActivityTerms`) on a
+    compiled model: per-step travel weights for the step core, and the facilities'
+    person-time and lateness accumulated along a pass, scored at the end."""
+
+    def __init__(self, terms: ActivityTerms, cm: CompiledModel):
+        f = lambda a: torch.as_tensor(np.asarray(a), dtype=cm.dtype, device=cm.device)
+        self.terms = terms
+        self.pos = torch.as_tensor(cm.position[terms.facility], dtype=torch.long, device=cm.device)
+        self.users, self.open_h, self.late_h, self.window_h = f(terms.users), f(terms.open_h), f(terms.late_h), f(terms.late_window_h)
+        has_dep = torch.as_tensor(terms.departure >= 0, device=cm.device)
+        self.dep = torch.as_tensor(np.maximum(terms.departure, 0), dtype=torch.long, device=cm.device)
+        self.dep_mask = has_dep.to(cm.dtype)
+        self.travel = f(terms.travel[cm.order])
+
+    def start(self) -> tuple[torch.Tensor, torch.Tensor]:
+        z = torch.zeros(len(self.pos), dtype=self.users.dtype, device=self.users.device)
+        return z, z.clone()
+
+    def add(self, t: int, m: torch.Tensor, departed: torch.Tensor, acc):
+        """Person-hours performed and person-hours late up to the end of step t."""
+        here = m[self.pos]
+        pending = self.users - here - departed[self.dep] * self.dep_mask if departed.numel() else self.users - here
+        return acc[0] + self.open_h[:, t] * here, acc[1] + self.late_h[:, t] * pending
+
+    def total(self, acc) -> torch.Tensor:
+        occupied, late = acc
+        return (self.users * performing_score(self.terms, occupied / self.users)).sum() + self.terms.late_arrival * late.sum()
+
+    def message_reward(self, mean: torch.Tensor) -> torch.Tensor:
+        """[M, H+1] per-individual weights linearised at a trajectory's counts: the
+        travel weights, plus at each facility the slope of its score in person-time
+        inside the opening hours, and the late-arrival bonus inside its window."""
+        occupied = (self.open_h * mean[:, self.pos].T).sum(1)
+        d = (occupied / self.users).detach().requires_grad_()
+        with torch.enable_grad():
+            slope, = torch.autograd.grad(performing_score(self.terms, d).sum(), d)
+        w = self.travel.clone()
+        w[self.pos] += slope[:, None] * self.open_h - self.terms.late_arrival * self.window_h
+        return w
+
+
 @dataclass
 class Objective:
     """``finite``: sum of rewards over the horizon; ``discounted``: sum gamma^t r_t
-    (the length prior q(T) proportional to gamma^T)."""
+    (the length prior q(T) proportional to gamma^T).  ``activity``, when given,
+    replaces the linear activity rewards by the duration-based score."""
 
     kind: str = "finite"
     gamma: float = 1.0
+    activity: ActivityScore | None = None
 
     def weights(self, H: int, device, dtype) -> torch.Tensor:
         t = torch.arange(H + 1, device=device, dtype=dtype)
         if self.kind == "discounted":
             return self.gamma ** t
         return torch.ones_like(t)
+
+    def step_reward(self, cm: CompiledModel) -> torch.Tensor:
+        """[M, H+1] the per-individual weights the step core sums each step."""
+        return cm.reward if self.activity is None else self.activity.travel
+
+    def message_reward(self, cm: CompiledModel, mean: torch.Tensor) -> torch.Tensor:
+        return cm.reward if self.activity is None else self.activity.message_reward(mean)
 
 
 def _want_compile(cm: CompiledModel, compile: bool | None) -> bool:
@@ -234,22 +300,29 @@ def _reweighted(alphas, betas):
 def forward_messages(engine: Engine, policy: Policy, betas=None, objective: Objective | None = None) -> Trajectory:
     """Forward pass (eq. 2), recording every alpha_t; ``betas`` switches on EP."""
     cm = engine.cm
-    wt = (objective or Objective()).weights(cm.H, cm.device, cm.dtype)
+    objective = objective or Objective()
+    wt = objective.weights(cm.H, cm.device, cm.dtype)
+    rw, act = objective.step_reward(cm), objective.activity
     begin_pass(policy)
     alphas = initial_marginals(cm)
     m = means(cm, alphas)
     departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)
     hist, mean_hist, flow_hist, dep_hist = [alphas], [m], [], [departed]
-    value = (cm.reward[:, 0] * m).sum() * wt[0]
+    value = (rw[:, 0] * m).sum() * wt[0]
+    acc = act.start() if act else None
     for t in range(cm.H):
         ctrl = policy(t, m, departed)
-        alphas, flows, dep, m, r = engine.core(alphas, betas[t] if betas is not None else None, ctrl, cm.reward[:, t + 1])
+        alphas, flows, dep, m, r = engine.core(alphas, betas[t] if betas is not None else None, ctrl, rw[:, t + 1])
         departed = departed + dep
         value = value + r * wt[t + 1]
+        if act:
+            acc = act.add(t + 1, m, departed, acc)
         hist.append(list(alphas))
         mean_hist.append(m)
         flow_hist.append(flows)
         dep_hist.append(departed)
+    if act:
+        value = value + act.total(acc)
     flows = torch.stack(flow_hist) if flow_hist else torch.zeros(0, cm.E, dtype=cm.dtype, device=cm.device)
     return Trajectory(hist, torch.stack(mean_hist), flows, torch.stack(dep_hist), float(value))
 
@@ -258,15 +331,17 @@ def forward_messages(engine: Engine, policy: Policy, betas=None, objective: Obje
 def backward_messages(engine: Engine, policy: Policy, traj: Trajectory, objective: Objective | None = None) -> list[list[torch.Tensor]]:
     """Backward messages (eq. 3) per location, with the trajectory's own kernels."""
     cm = engine.cm
-    wt = (objective or Objective()).weights(cm.H, cm.device, cm.dtype)
+    objective = objective or Objective()
+    wt = objective.weights(cm.H, cm.device, cm.dtype)
+    reward = objective.message_reward(cm, traj.mean)
     # rescale rewards into [0, 1] per individual (policy-invariant: population is conserved)
-    lo, hi = float(cm.reward.min()), float(cm.reward.max())
+    lo, hi = float(reward.min()), float(reward.max())
     span = hi - lo if hi > lo else 1.0
     q_t = wt / wt.sum()
 
     def rtilde(t, b):
         k = torch.arange(b.size, device=cm.device, dtype=cm.dtype)
-        return q_t[t] * (cm.reward[b.start:b.stop, t][:, None] - lo) / span * k[None, :]
+        return q_t[t] * (reward[b.start:b.stop, t][:, None] - lo) / span * k[None, :]
 
     begin_pass(policy)
     betas: list = [None] * (cm.H + 1)
@@ -293,34 +368,44 @@ KEEP_GRAPH_WORK = float(os.environ.get("DEDP_KEEP_GRAPH_WORK", 2e7))
 def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | None = None, chunk: int = 60) -> torch.Tensor:
     """The objective as a differentiable scalar (checkpointed every ``chunk`` steps)."""
     cm = engine.cm
-    wt = (objective or Objective()).weights(cm.H, cm.device, cm.dtype)
+    objective = objective or Objective()
+    wt = objective.weights(cm.H, cm.device, cm.dtype)
+    rw, act = objective.step_reward(cm), objective.activity
     begin_pass(policy)
     # leaves that require grad keep every chunk on the same compiled graph
     alphas = [a.requires_grad_(torch.is_grad_enabled()) for a in initial_marginals(cm)]
-    value = (cm.reward[:, 0] * means(cm, alphas)).sum() * wt[0]
+    value = (rw[:, 0] * means(cm, alphas)).sum() * wt[0]
+    # the activity score's running sums travel with the chunks (empty without one)
+    acc = act.start() if act else ()
 
-    def run(t0: int, t1: int, departed, *flat):
-        al = tuple(flat)
+    def run(t0: int, t1: int, departed, n_acc: int, *flat):
+        acc, al = tuple(flat[:n_acc]), tuple(flat[n_acc:])
         m = means(cm, list(al))
         v = torch.zeros((), dtype=cm.dtype, device=cm.device)
         for t in range(t0, t1):
             ctrl = policy(t, m, departed)
-            al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, cm.reward[:, t + 1])
+            al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, rw[:, t + 1])
             departed = departed + dep
             v = v + r * wt[t + 1]
-        return (v, departed, *al)
+            if act:
+                acc = act.add(t + 1, m, departed, acc)
+        return (v, departed, *acc, *al)
 
     departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)
     # small problems keep the whole graph: recomputing costs more than the memory saved
     keep = cm.kernel_entries * cm.H < KEEP_GRAPH_WORK
     keep = keep or (engine.compiled and _memory_budget_available())
+    n_acc = len(acc)
     for t0 in range(0, cm.H, chunk):
         t1 = min(cm.H, t0 + chunk)
         if torch.is_grad_enabled() and not keep:
-            res = checkpoint(run, t0, t1, departed, *alphas, use_reentrant=False)
+            res = checkpoint(run, t0, t1, departed, n_acc, *acc, *alphas, use_reentrant=False)
         else:
-            res = run(t0, t1, departed, *alphas)
+            res = run(t0, t1, departed, n_acc, *acc, *alphas)
         value = value + res[0]
         departed = res[1]
-        alphas = list(res[2:])
+        acc = tuple(res[2:2 + n_acc])
+        alphas = list(res[2 + n_acc:])
+    if act:
+        value = value + act.total(acc)
     return value

@@ -246,6 +246,26 @@ class Model:
     def location_index(self) -> dict[str, int]:
         return {l.id: i for i, l in enumerate(self.locations)}
 
+    def step_resolution(self) -> dict:
+        """How the time step resolves travel on the demand's own routes.
+
+        Arrivals on a link can leave it from the next step on, so in the model a leg
+        takes at least one step per link it crosses, however short the links.  Where
+        links take much less than a step at free flow, the model's travel times are
+        too long (and its congestion is wrong) whatever the policy."""
+        dt = self.time.step_s
+        links = [self.locations[i] for i in self.road_links]
+        legs = [leg.route for ag in self.agents for leg in ag.legs if leg.route]
+        ff = [sum(self.locations[i].free_flow_time_s for i in r) for r in legs]
+        n = [len(r) for r in legs]
+        mean = lambda xs: float(sum(xs) / len(xs)) if xs else 0.0
+        return {
+            "links_shorter_than_step": sum(1 for l in links if l.free_flow_time_s < dt),
+            "leg_links_mean": mean(n),
+            "leg_free_flow_s_mean": mean(ff),
+            "leg_model_min_s_mean": mean([k * dt for k in n]),
+        }
+
     def summary(self) -> dict:
         return {
             "name": self.name,
@@ -265,4 +285,5 @@ class Model:
             "begin_s": self.time.begin_s,
             "steps": self.time.steps,
             "sample_factor": self.sample_factor,
+            "resolution": self.step_resolution(),
         }

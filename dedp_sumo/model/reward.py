@@ -19,6 +19,8 @@ mean over the agents that use it.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from dedp_sumo.model.core import Model
@@ -94,3 +96,115 @@ def reward_weights(model: Model, *, times_s: np.ndarray | None = None) -> np.nda
     w[fac] /= users[fac, None]
     w[:, 0] = 0.0
     return w
+
+
+@dataclass(frozen=True)
+class ActivityTerms:
+    """Charypar-Nagel's activity scores as functions of each facility's person-time.
+
+    MATSim scores an activity by its duration, ``performing * t_typ * ln(dur / t0)``,
+    wherever in the opening hours it lies.  :func:`reward_weights` instead rewards
+    presence inside one fixed window per activity (from the latest start, for the
+    typical duration), which is linear in the counts but not what is scored: people
+    who work 06:30-14:30 score as well as those who work 09:00-17:00, and the window
+    rewards staying until its end.  Here a facility's performing score is its users'
+    score at their mean duration, ``N * g(T / N)``, where ``T`` is the person-time
+    spent there inside the opening hours; lateness costs ``late_arrival`` per hour
+    per user who has neither arrived nor left yet after the latest start.
+
+    Per facility (the plan users' activity parameters there, averaged over them):
+
+    * ``facility``, ``users``, ``departure`` (the facility's departure control or -1);
+    * ``open_h[f, t]``: the hours of step t that count as performed (0 outside the
+      opening hours; column 0, the initial state, is 0);
+    * ``late_h[f, t]``: the hours of step t after the latest start (0 if none);
+      ``late_window_h`` the same up to the latest start plus the typical duration, the
+      window where presence stands in for "arrived" in the backward messages (which
+      weigh counts per location and cannot see who has already left);
+    * ``typical_h``, ``zero_h`` (t0), ``minimal_h`` per facility.
+
+    ``travel`` is the per-individual, per-step weight of everything else: time on road
+    links, and the departure delay of trip-only demand, as in :func:`reward_weights`.
+    Using the mean duration ignores the spread of durations among a facility's users
+    (the score is concave in each one's), and ``earliestEndTime`` is not modelled.
+    """
+
+    facility: np.ndarray
+    users: np.ndarray
+    departure: np.ndarray
+    open_h: np.ndarray
+    late_h: np.ndarray
+    late_window_h: np.ndarray
+    typical_h: np.ndarray
+    zero_h: np.ndarray
+    minimal_h: np.ndarray
+    travel: np.ndarray
+    performing: float
+    late_arrival: float
+    early_departure: float
+
+
+def activity_terms(model: Model, *, times_s: np.ndarray | None = None) -> ActivityTerms | None:
+    """The terms of the duration-based reward, or None without activity plans (only
+    trip-only demand, whose reward is the delay alone)."""
+    plans = [ag for ag in model.agents if len(ag.activities) > 2]
+    if not plans or model.scoring.performing == 0.0:
+        return None
+    tg = model.time
+    dt = tg.step_s
+    if times_s is None:
+        times_s = tg.begin_s + dt * np.arange(tg.steps + 1)
+    tod = np.mod(times_s - dt / 2, 24 * 3600.0)
+    sc = model.scoring
+    dep_of = {d.facility: i for i, d in enumerate(model.departures)}
+    acc: dict[int, list] = {}
+    for ag in plans:
+        seen = set()
+        for a in ag.activities:
+            if a.facility in seen:  # overnight home: one activity, one user
+                continue
+            seen.add(a.facility)
+            acc.setdefault(a.facility, []).append(sc.params(a.type))
+    fac = np.array(sorted(acc), dtype=np.int64)
+    F, T = len(fac), len(times_s)
+    open_h, late_h, window_h = np.zeros((F, T)), np.zeros((F, T)), np.zeros((F, T))
+    typ, t0, mind = np.zeros(F), np.zeros(F), np.zeros(F)
+    users = np.zeros(F)
+    for i, f in enumerate(fac):
+        ps = acc[int(f)]
+        users[i] = len(ps)
+        for p in ps:
+            inside = np.ones(T, dtype=bool)
+            if p.opening_s is not None:
+                inside &= tod >= p.opening_s
+            if p.closing_s is not None:
+                inside &= tod < p.closing_s
+            open_h[i] += inside * dt / 3600.0
+            if p.latest_start_s is not None:
+                late_h[i] += (tod >= p.latest_start_s) * dt / 3600.0
+                window_h[i] += ((tod >= p.latest_start_s) & (tod < p.latest_start_s + p.typical_duration_s)) * dt / 3600.0
+            typ[i] += p.typical_duration_s / 3600.0
+            t0[i] += p.typical_duration_s * np.exp(-1.0 / p.priority) / 3600.0
+            mind[i] += (p.minimal_duration_s or 0.0) / 3600.0
+    n = users[:, None]
+    open_h, late_h, window_h = open_h / n, late_h / n, window_h / n
+    open_h[:, 0] = late_h[:, 0] = window_h[:, 0] = 0.0
+    is_link = np.array([l.is_link for l in model.locations])
+    travel = np.where(is_link[:, None], sc.traveling * dt / 3600, 0.0) * np.ones(T)
+    # trip-only demand keeps its departure-delay weight (per individual at the facility,
+    # as in reward_weights)
+    trip_w, everyone = np.zeros((len(is_link), T)), np.zeros(len(is_link))
+    for ag in model.agents:
+        for f in {a.facility for a in ag.activities}:
+            everyone[f] += 1
+        if len(ag.activities) == 2:
+            o = ag.activities[0]
+            depart = o.end_s if o.end_s is not None else (ag.legs[0].dep_s or tg.begin_s)
+            trip_w[o.facility] += np.where(times_s - dt / 2 >= depart, sc.traveling * dt / 3600, 0.0)
+    travel += trip_w / np.maximum(everyone, 1.0)[:, None]
+    travel[:, 0] = 0.0
+    return ActivityTerms(
+        facility=fac, users=users, departure=np.array([dep_of.get(int(f), -1) for f in fac], dtype=np.int64),
+        open_h=open_h, late_h=late_h, late_window_h=window_h, typical_h=typ / users, zero_h=t0 / users, minimal_h=mind / users,
+        travel=travel, performing=sc.performing, late_arrival=-abs(sc.late_arrival), early_departure=-abs(sc.early_departure),
+    )

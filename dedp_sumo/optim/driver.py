@@ -26,9 +26,14 @@ import torch
 
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.inference.compiled import CompiledModel, compile_model
-from dedp_sumo.inference.ep import Engine, Objective, Trajectory, backward_messages, ep_value, forward_messages
+from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, Trajectory, backward_messages, ep_value, forward_messages
 from dedp_sumo.model.core import Model
+from dedp_sumo.model.reward import activity_terms
 from dedp_sumo.optim.policies import CONTROLS, ControlMap, NNPolicy, TablePolicy
+
+
+#: what the optimizer maximises (``--reward``)
+REWARDS = ("linear", "durations")
 
 
 @dataclass(frozen=True)
@@ -49,6 +54,11 @@ class OptimizeConfig:
     ep_sweeps: int = 2  # forward-backward sweeps per refresh (Algorithm 1's inner loop)
     objective: str = "finite"
     gamma: float = 1.0
+    #: "linear" (presence in activity windows, the paper's reward) or "durations"
+    #: (Charypar-Nagel's score of mean activity durations, model.reward.ActivityTerms);
+    #: None: durations where the model has activity plans and the method is Adam on
+    #: the finite objective, else linear (:func:`resolve_reward`)
+    reward: str | None = None
     route_interval_s: float = 900.0
     signal_interval_s: float = 900.0
     departure_interval_s: float | None = None
@@ -69,10 +79,27 @@ class OptimizeConfig:
             raise ConfigError(f"--method {self.method}: choose adam or em")
         if self.inference not in ("ep", "meanfield"):
             raise ConfigError(f"--inference {self.inference}: choose ep or meanfield")
+        if self.reward is not None and self.reward not in REWARDS:
+            raise ConfigError(f"--reward {self.reward}: choose {' or '.join(REWARDS)}")
+        if self.reward == "durations" and self.objective != "finite":
+            raise ConfigError("--reward durations scores a whole day's activity durations; use --objective finite")
+        if self.reward == "durations" and self.method == "em":
+            raise ConfigError("--method em re-estimates rates under a reward linear in the counts; use --method adam with --reward durations")
         if self.epochs is not None and self.epochs < 0:
             raise ConfigError("--epochs must be >= 0")
         if self.device.startswith("cuda") and not torch.cuda.is_available():
             raise ConfigError(f"--device {self.device}: CUDA is not available on this machine; use --device cpu")
+
+
+def resolve_reward(model: Model, config: OptimizeConfig) -> str:
+    """The reward a run maximises.  Durations is what MATSim and ``validate`` score
+    (SynthTown in SUMO, 5 seeds: 132.27 +- 0.05 against 131.99 +- 0.12 with the
+    linear reward); the EM step and the discounted objective need a reward linear in
+    the counts, and trip-only demand has only the delay, the same in both."""
+    if config.reward is not None:
+        return config.reward
+    linear_only = config.method == "em" or config.objective != "finite"
+    return "linear" if linear_only or activity_terms(model) is None else "durations"
 
 
 def seed_everything(seed: int) -> None:
@@ -94,7 +121,9 @@ class EPOptimizer:
         self.cmap = ControlMap(model, self.cm, config.controls, config.route_interval_s, config.signal_interval_s, config.departure_interval_s)
         self.policy = TablePolicy(self.cmap) if config.policy == "table" else NNPolicy(self.cmap)
         self.params = [p for p in self.policy.parameters() if p.requires_grad]
-        self.objective = Objective(config.objective, config.gamma)
+        self.reward = resolve_reward(model, config)
+        terms = activity_terms(model) if self.reward == "durations" else None
+        self.objective = Objective(config.objective, config.gamma, ActivityScore(terms, self.cm) if terms else None)
         lr = config.lr * (0.01 if config.policy == "nn" else 1.0)  # see epoch(): NN steps are global
         self.opt = torch.optim.Adam(self.params, lr=lr) if self.params else None
         if config.method == "em":

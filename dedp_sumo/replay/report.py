@@ -100,7 +100,11 @@ def markdown(report: dict) -> str:
                 lines.append(f"| {kind} | {_fmt(k.get('r2'), digits=3)} | {_fmt(k.get('mae'), digits=3)} | {k.get('n')} |")
         if fid.get("worst_locations"):
             lines += ["", "Largest mean absolute errors: " + ", ".join(f"`{w['location']}` {w['mae']:.2f}" for w in fid["worst_locations"])]
-        if report.get("model_reward_per_agent") is not None:
+        if report.get("model_reward") == "durations" and report.get("model_value_per_agent") is not None:
+            lines += ["", f"The optimizer's objective (`--reward durations`, the Charypar-Nagel score of mean activity durations) "
+                          f"per agent under its policy: {report['model_value_per_agent']:.2f} predicted by the model; SUMO's "
+                          f"Charypar-Nagel score under dedp: {_fmt(report['policies'].get('dedp', {}).get('score'), digits=2)}."]
+        elif report.get("model_reward_per_agent") is not None:
             lines += ["", f"The optimizer's reward per agent under its policy: {report['model_reward_per_agent']:.2f} predicted by the model; "
                           f"the same reward of SUMO's counts under dedp: {_fmt(report['policies'].get('dedp', {}).get('reward'), digits=2)}."]
     else:
