@@ -232,3 +232,22 @@ def test_mc_vs_ep_synthtown():
     _compare(f"synthtown ({MF_SD} sd)", cm, tr.mean, mc, MF_SD)
     print(f"synthtown value: EP {tr.value:.2f}, MC {mc.value:.2f} +- {mc.value_se:.2f}")
     assert abs(tr.value - mc.value) < 4 * mc.value_se + 1e-3 * abs(mc.value)
+
+
+def test_mc_vs_ep_signal_cycle_timing():
+    """``--signal-timing cycle``: EP and the sampler see the same green per step (the
+    program laid out in its 66 s cycle, 10 s steps); EP's counts stay within the
+    mean-field allowance of the sampler's, and the timing does change them against
+    the cycle-share model."""
+    from dedp_sumo.inference.signal_timing import SignalTiming
+
+    model = signal_model(n_a=30, n_b=15, steps=40)
+    cm, eng, cmap = setup(model)
+    pol = TablePolicy(cmap)
+    share = forward_messages(eng, pol).mean
+    eng.timing = SignalTiming(model, cm)
+    tr = forward_messages(eng, pol)
+    mc = sample_trajectories(cm, eng, BatchedTablePolicy(pol), runs=RUNS, seed=0)
+    _compare(f"signal, cycle timing ({MF_SD} sd)", cm, tr.mean, mc, MF_SD)
+    assert float((tr.mean - share).abs().max()) > 1.0
+    assert abs(tr.value - mc.value) < 4 * mc.value_se + 0.02 * abs(mc.value)

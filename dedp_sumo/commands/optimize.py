@@ -23,7 +23,7 @@ import torch
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError, ModelFormatError
 from dedp_sumo.model.io import load_model
-from dedp_sumo.optim.driver import REWARDS, EPOptimizer, OptimizeConfig
+from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig
 from dedp_sumo.optim.export import policy_tables, save_policy
 from dedp_sumo.optim.fallback import MIN_GAIN_S_PER_AGENT
 from dedp_sumo.optim.policies import CONTROLS
@@ -67,7 +67,8 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
         state = _load_checkpoint(run_dir)
         # checkpoints from before --reward optimized the linear reward
         saved = OptimizeConfig(**{"reward": "linear", **{k: tuple(v) if k == "controls" else v for k, v in state["config"].items()}})
-        for k in ("controls", "policy", "method", "inference", "objective", "seed", "route_interval_s", "signal_interval_s"):
+        for k in ("controls", "policy", "method", "inference", "objective", "seed", "route_interval_s", "signal_interval_s",
+                  "signal_timing"):
             if getattr(saved, k) != getattr(config, k):
                 raise ConfigError(f"--resume: {k} was {getattr(saved, k)!r} in {run_dir / CHECKPOINT}, now {getattr(config, k)!r}; use the same options")
         if config.reward is not None and config.reward != saved.reward:
@@ -249,6 +250,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "windows (the paper's reward; default with --method em or --objective discounted)")
     p.add_argument("--route-interval", type=float, default=900.0, help="seconds per route-split control interval")
     p.add_argument("--signal-interval", type=float, default=900.0, help="seconds per signal control interval")
+    p.add_argument("--signal-timing", choices=SIGNAL_TIMINGS, default=OptimizeConfig.signal_timing,
+                   help="share: each step sees a phase's green share of the cycle (fluid average); cycle: the part of "
+                        "each step the phase is green as the program runs (red time, offsets; for steps shorter than the cycle)")
     p.add_argument("--fallback-margin", type=float, default=MIN_GAIN_S_PER_AGENT, metavar="SECONDS",
                    help="write the scenario's own controls of a kind unless the model predicts the learned ones save "
                         f"more than this much travel per agent (default {MIN_GAIN_S_PER_AGENT:g} s)")
@@ -264,7 +268,7 @@ def _run(args) -> int:
         controls=tuple(c.strip() for c in args.controls.split(",") if c.strip()), policy=args.policy, epochs=args.epochs,
         max_epochs=args.max_epochs, seed=args.seed, device=args.device, method=args.method, lr=args.lr,
         inference=args.inference, objective=args.objective, gamma=args.gamma, reward=args.reward, route_interval_s=args.route_interval,
-        signal_interval_s=args.signal_interval,
+        signal_interval_s=args.signal_interval, signal_timing=args.signal_timing,
     )
     if args.fallback_margin < 0:
         raise ConfigError(f"--fallback-margin {args.fallback_margin:g}: give a non-negative number of seconds")

@@ -39,6 +39,7 @@ from dedp_sumo.inference.kernel import (
     propagate_transposed,
     event_index,
 )
+from dedp_sumo.inference.signal_timing import SignalTiming
 from dedp_sumo.model.reward import ActivityTerms
 
 log = logging.getLogger(__name__)
@@ -152,8 +153,11 @@ COMPILE_WORK = float(os.environ.get("DEDP_COMPILE_WORK", 5e6))
 class Engine:
     """Shared machinery for one compiled model: index tables and the step core."""
 
-    def __init__(self, cm: CompiledModel, dep_facility_positions: torch.Tensor, compile: bool | None = None):
+    def __init__(self, cm: CompiledModel, dep_facility_positions: torch.Tensor, compile: bool | None = None,
+                 timing: SignalTiming | None = None):
         self.cm = cm
+        #: with a SignalTiming, green shares of the cycle become each step's own green
+        self.timing = timing
         self.n_dep = len(dep_facility_positions)
         dep_ev = torch.nonzero(cm.departure >= 0).flatten()
         self.dep_events, self.dep_events_ctrl = dep_ev, cm.departure[dep_ev]
@@ -208,8 +212,15 @@ class Engine:
                 self._fns = {"core": self._core_eager, "back": self._back_eager}
         return self._fns[name](*args)
 
-    def core(self, alphas, betas, ctrl: StepControls, w):
+    def timed(self, ctrl: StepControls, t: int | None) -> StepControls:
+        """``ctrl`` with each phase's green as step t sees it (see SignalTiming)."""
+        if self.timing is None or t is None:
+            return ctrl
+        return StepControls(ctrl.dep_prob, ctrl.split, self.timing.green_at(ctrl.green, t))
+
+    def core(self, alphas, betas, ctrl: StepControls, w, t: int | None = None):
         """One step forward: (new alphas, flows, departures, means, expected reward)."""
+        ctrl = self.timed(ctrl, t)
         if betas is None and self._compiled:
             # mean field is EP with beta = 1 (the view alpha * 1, renormalised: alpha to
             # rounding); sharing the EP graph saves compiling a mean-field one, a quarter
@@ -234,8 +245,9 @@ class Engine:
         floats = [x if x.requires_grad else x.detach().requires_grad_() for x in floats]
         return self._call("core", tuple(floats[:-3]), tuple(betas), *floats[-3:], w)
 
-    def back(self, alphas, ctrl: StepControls, beta_next):
+    def back(self, alphas, ctrl: StepControls, beta_next, t: int | None = None):
         """One step of eq. 3 without the reward term: each location's kernel applied to beta_{t+1}."""
+        ctrl = self.timed(ctrl, t)
         return self._call("back", tuple(alphas), ctrl.dep_prob, ctrl.split, ctrl.green, tuple(beta_next))
 
 
@@ -312,7 +324,7 @@ def forward_messages(engine: Engine, policy: Policy, betas=None, objective: Obje
     acc = act.start() if act else None
     for t in range(cm.H):
         ctrl = policy(t, m, departed)
-        alphas, flows, dep, m, r = engine.core(alphas, betas[t] if betas is not None else None, ctrl, rw[:, t + 1])
+        alphas, flows, dep, m, r = engine.core(alphas, betas[t] if betas is not None else None, ctrl, rw[:, t + 1], t)
         departed = departed + dep
         value = value + r * wt[t + 1]
         if act:
@@ -349,7 +361,7 @@ def backward_messages(engine: Engine, policy: Policy, traj: Trajectory, objectiv
     for t in range(cm.H - 1, -1, -1):
         alphas = traj.alphas[t]
         ctrl = policy(t, traj.mean[t], traj.departed[t])
-        nxt = engine.back(alphas, ctrl, betas[t + 1])
+        nxt = engine.back(alphas, ctrl, betas[t + 1], t)
         betas[t] = [rtilde(t, b) + n for b, n in zip(cm.buckets, nxt)]
     # add the other components' (count-independent) share of the mixture
     out = []
@@ -384,7 +396,7 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
         v = torch.zeros((), dtype=cm.dtype, device=cm.device)
         for t in range(t0, t1):
             ctrl = policy(t, m, departed)
-            al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, rw[:, t + 1])
+            al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, rw[:, t + 1], t)
             departed = departed + dep
             v = v + r * wt[t + 1]
             if act:

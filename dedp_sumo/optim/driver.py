@@ -27,6 +27,7 @@ import torch
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.inference.compiled import CompiledModel, compile_model
 from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, Trajectory, backward_messages, ep_value, forward_messages
+from dedp_sumo.inference.signal_timing import SignalTiming
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.reward import activity_terms
 from dedp_sumo.optim.policies import CONTROLS, ControlMap, NNPolicy, TablePolicy
@@ -34,6 +35,8 @@ from dedp_sumo.optim.policies import CONTROLS, ControlMap, NNPolicy, TablePolicy
 
 #: what the optimizer maximises (``--reward``)
 REWARDS = ("linear", "durations")
+#: how a step sees a signal (``--signal-timing``)
+SIGNAL_TIMINGS = ("share", "cycle")
 
 
 @dataclass(frozen=True)
@@ -61,6 +64,10 @@ class OptimizeConfig:
     reward: str | None = None
     route_interval_s: float = 900.0
     signal_interval_s: float = 900.0
+    #: "share": a movement gets its phase's green share of every step (fluid average);
+    #: "cycle": the share of each step its phase is green as the program runs
+    #: (inference/signal_timing.py)
+    signal_timing: str = "share"
     departure_interval_s: float | None = None
     converge_window: int = 10
     converge_tol: float = 1e-3  # relative gain over the window, per agent and episode
@@ -79,6 +86,8 @@ class OptimizeConfig:
             raise ConfigError(f"--method {self.method}: choose adam or em")
         if self.inference not in ("ep", "meanfield"):
             raise ConfigError(f"--inference {self.inference}: choose ep or meanfield")
+        if self.signal_timing not in SIGNAL_TIMINGS:
+            raise ConfigError(f"--signal-timing {self.signal_timing}: choose {' or '.join(SIGNAL_TIMINGS)}")
         if self.reward is not None and self.reward not in REWARDS:
             raise ConfigError(f"--reward {self.reward}: choose {' or '.join(REWARDS)}")
         if self.reward == "durations" and self.objective != "finite":
@@ -117,7 +126,8 @@ class EPOptimizer:
         seed_everything(config.seed)
         self.cm: CompiledModel = compile_model(model, device=config.device)
         pos = torch.as_tensor([int(self.cm.position[d.facility]) for d in model.departures], dtype=torch.long, device=self.cm.device)
-        self.engine = Engine(self.cm, pos)
+        timing = SignalTiming(model, self.cm) if config.signal_timing == "cycle" and model.signals else None
+        self.engine = Engine(self.cm, pos, timing=timing)
         self.cmap = ControlMap(model, self.cm, config.controls, config.route_interval_s, config.signal_interval_s, config.departure_interval_s)
         self.policy = TablePolicy(self.cmap) if config.policy == "table" else NNPolicy(self.cmap)
         self.params = [p for p in self.policy.parameters() if p.requires_grad]

@@ -253,7 +253,7 @@ def exact_chain(cm: CompiledModel, engine: Engine, policy, objective: Objective 
             fill = per[active[0]]
             fill = StepControls(fill.dep_prob.detach(), fill.split.detach(), fill.green.detach())
             rows_ctrl = stack_controls([per.get(i, fill) for i in range(S)])
-        r = event_rates(cm, engine.dep_of_loc, X, rows_ctrl)
+        r = event_rates(cm, engine.dep_of_loc, X, engine.timed(rows_ctrl, t))
         if bool(impossible.any()) and float(r.q[:, impossible].abs().max()) > 0:
             raise ValueError("exact_chain: the policy gives a positive rate to an event that the enumeration treats as "
                              "impossible (split 0 and not a diverge, or a facility without departure control)")

@@ -101,7 +101,7 @@ class Sampler:
         """Draw one step for every run: ``x`` [R, M], ``departed`` [R, n_dep]; ``controls``
         shared ([n]) or per run ([R, n]).  ``t`` is the step index (for the record)."""
         cm = self.cm
-        r = event_rates(cm, self.engine.dep_of_loc, x, controls)
+        r = event_rates(cm, self.engine.dep_of_loc, x, self.engine.timed(controls, t))
         q = r.q.to(x.dtype)
         R = x.shape[0]
         n = torch.zeros(R, cm.E, dtype=x.dtype, device=x.device)
