@@ -137,29 +137,6 @@ def test_synthtown_plans_score_in_the_model_is_sumo_s(tmp_path):
     assert value == pytest.approx(127.27, abs=0.6)
 
 
-def test_synthtown_learning_on_durations():
-    """Learning with the duration score (optimize's default with plans): the score per
-    agent rises from the plans' 126.6 and levels off (measured 131.3 after 10 epochs),
-    people are at work through the working day and home in the evening."""
-    from dedp_sumo.importers.matsim import import_matsim
-
-    st = ROOT / "networks" / "synthtown"
-    m = import_matsim(st / "network.xml", st / "plans.xml", sample_factor=0.2, step_s=120.0)
-    opt = EPOptimizer(m, OptimizeConfig(lr=0.5, inference="meanfield", controls=("departures", "routes"), epochs=10))
-    assert opt.reward == "durations"
-    opt.run()
-    vals = [h["value"] / 50 for h in opt.history]
-    assert all(b >= a - 0.05 for a, b in zip(vals, vals[1:])), vals
-    assert vals[-1] - vals[0] > 3.0, vals
-    assert vals[-1] - vals[-4] < (vals[3] - vals[0]) / 4, vals
-    tr = opt.evaluate()
-    pos = {l.id: int(opt.cm.position[i]) for i, l in enumerate(m.locations)}
-    at = lambda h: int(h * 3600 / m.time.step_s)
-    work, home = tr.mean[:, pos["fac:w@20"]], tr.mean[:, pos["fac:h@1"]]
-    assert float(work[at(9)]) > 49.5 and float(work[at(15)]) > 49.5
-    assert float(home[at(17.5)]) > 45 and float(home[at(23)]) > 49.5
-
-
 def test_resolved_reward():
     from dedp_sumo.optim.driver import resolve_reward
     from models import parallel_routes_model

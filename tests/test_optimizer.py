@@ -109,30 +109,39 @@ def test_bad_options_are_reported(tmp_path, capsys):
     assert main(["optimize", str(tmp_path / "missing.json"), "-o", str(tmp_path / "r")]) == 2
 
 
-def test_synthtown_learning_rises_converges_and_spreads_routes():
+@pytest.mark.parametrize("reward", ["linear", "durations"])
+def test_synthtown_learning_rises_converges_and_spreads_routes(reward):
     """The paper's learning test: on SynthTown the reward per episode rises and levels
-    off; people are at work during work hours, home afterwards, and use the parallel
-    routes instead of the one the plans prescribe."""
+    off; people are at work during work hours, home afterwards.  Under the paper's
+    linear reward, whose window sends everyone at once, they also use the parallel
+    routes instead of the one the plans prescribe; under the duration score
+    (optimize's default) they spread their departures instead (measured: 264.2 ->
+    273.1 and 126.6 -> 131.3 per agent)."""
     from dedp_sumo.importers.matsim import import_matsim
 
     st = REPO / "networks" / "synthtown"
     m = import_matsim(st / "network.xml", st / "plans.xml", sample_factor=0.2, step_s=120.0)
     opt = EPOptimizer(m, OptimizeConfig(lr=0.5, inference="meanfield", controls=("departures", "routes"), epochs=10,
-                                        reward="linear"))
+                                        reward=None if reward == "durations" else reward))
+    assert opt.reward == reward
     opt.run()
     vals = [h["value"] / 50 for h in opt.history]
+    gain, flat = {"linear": (5.0, 2), "durations": (3.0, 4)}[reward]
     assert all(b >= a - 0.05 for a, b in zip(vals, vals[1:])), vals  # rises (no drop beyond noise)
-    assert vals[-1] - vals[0] > 5.0, vals  # measured: 264.2 -> 273.1 per agent
-    assert vals[-1] - vals[-4] < (vals[3] - vals[0]) / 2, vals  # levels off
+    assert vals[-1] - vals[0] > gain, vals
+    assert vals[-1] - vals[-4] < (vals[3] - vals[0]) / flat, vals  # levels off
     tr = opt.evaluate()
     pos = {l.id: int(opt.cm.position[i]) for i, l in enumerate(m.locations)}
     at = lambda h: int(h * 3600 / m.time.step_s)
     work, home = tr.mean[:, pos["fac:w@20"]], tr.mean[:, pos["fac:h@1"]]
     assert float(work[at(9)]) > 49 and float(work[at(12)]) > 49.5
     assert float(home[at(17.5)]) > 45 and float(home[at(23)]) > 49.5
-    roads = torch.stack([tr.mean[:, pos[f"link:{k}"]].sum() for k in range(2, 11)])
-    shares = roads / roads.sum()
-    assert float(shares.max()) < 0.5, shares  # the plans put everyone on link 6
+    if reward == "linear":
+        roads = torch.stack([tr.mean[:, pos[f"link:{k}"]].sum() for k in range(2, 11)])
+        shares = roads / roads.sum()
+        assert float(shares.max()) < 0.5, shares  # the plans put everyone on link 6
+    else:
+        assert float(work[at(15)]) > 49.5
 
 
 @pytest.mark.parametrize("objective", ["finite", "discounted"])
