@@ -83,23 +83,6 @@ SUBCOMMANDS = (
 )
 
 
-#: model travel time (one step per link crossed) against free flow above which
-#: import-network warns
-RESOLUTION_RATIO = 2.0
-
-
-def resolution_warning(summary: dict) -> str | None:
-    """One line when the time step is too coarse for the links the demand uses."""
-    r = summary.get("resolution") or {}
-    ff, lo = r.get("leg_free_flow_s_mean", 0.0), r.get("leg_model_min_s_mean", 0.0)
-    if not ff or lo <= RESOLUTION_RATIO * ff:
-        return None
-    return (f"warning: a trip crosses {r['leg_links_mean']:.1f} links on average and the model moves a vehicle at most "
-            f"one link per {summary['step_s']:g} s step, so trips take at least {lo / 60:.1f} min in the model against "
-            f"{ff / 60:.1f} min at free flow ({r['links_shorter_than_step']} of {summary['road_links']} links take less "
-            f"than a step); import with a shorter --step or a network with longer links for travel times the model resolves")
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
@@ -119,7 +102,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                     f"{s['agents']} agents, {s['signals']} signals ({s['signal_phases']} phases), "
                     f"{s['diverges']} diverges; {s['steps']} steps of {s['step_s']:g} s from {s['begin_s']:g} s ({s['source_format']})"
                 )
-            warning = resolution_warning(s)
+            warning = model.resolution_warning()
             if warning:
                 print(warning, file=sys.stderr)
             return 0

@@ -421,3 +421,11 @@ def test_import_warns_when_the_step_cannot_resolve_the_links(tmp_path, capsys):
     assert rc == 0 and err == ""
     res = json.loads(out)["resolution"]
     assert res["links_shorter_than_step"] == 0 and res["leg_model_min_s_mean"] < res["leg_free_flow_s_mean"]
+
+
+def test_optimize_repeats_the_resolution_warning(tmp_path, capsys):
+    model_file = tmp_path / "g60.json.gz"
+    assert run_cli(["import-network", GRID / "grid.sumocfg", "-o", model_file], capsys)[0] == 0
+    rc, out, err = run_cli(["optimize", model_file, "--controls", "signals", "--epochs", "0", "--no-progress",
+                            "-o", tmp_path / "run"], capsys)
+    assert rc == 0 and err.startswith("warning: a trip crosses 5.4 links")

@@ -16,6 +16,7 @@ import signal
 import sys
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 import torch
@@ -58,10 +59,15 @@ def _load_checkpoint(run_dir: Path) -> dict:
 
 
 def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume: bool = False, progress: bool = True,
-             fallback_margin_s: float | None = MIN_GAIN_S_PER_AGENT) -> OptimizeResult:
+             fallback_margin_s: float | None = MIN_GAIN_S_PER_AGENT,
+             notify: Callable[[str], None] | None = None) -> OptimizeResult:
     """``fallback_margin_s``: see :func:`write_outputs` (None keeps the learned controls
-    whatever the model predicts)."""
+    whatever the model predicts).  ``notify`` receives warnings about the model (its
+    time step too coarse for its links) before the run starts."""
     model = load_model(model_file)
+    warning = model.resolution_warning()
+    if warning and notify:
+        notify(warning)
     run_dir = Path(run_dir)
     if resume:
         state = _load_checkpoint(run_dir)
@@ -273,7 +279,8 @@ def _run(args) -> int:
     if args.fallback_margin < 0:
         raise ConfigError(f"--fallback-margin {args.fallback_margin:g}: give a non-negative number of seconds")
     res = optimize(args.model, args.output, cfg, resume=args.resume, progress=not args.no_progress,
-                   fallback_margin_s=None if args.no_fallback else args.fallback_margin)
+                   fallback_margin_s=None if args.no_fallback else args.fallback_margin,
+                   notify=lambda m: print(m, file=sys.stderr))
     state = "interrupted; resume with --resume" if res.interrupted else "done"
     print(f"{res.run_dir}: {res.epochs} epochs, value {res.value:.3f} ({state}); wrote {', '.join(res.outputs)}")
     fb = _read_fallback(res.run_dir)

@@ -201,6 +201,11 @@ class Scoring:
         return ActivityParams(type=activity_type, typical_duration_s=12 * 3600.0)
 
 
+#: model travel time (one step per link crossed) against free flow above which the
+#: model warns (Model.resolution_warning)
+RESOLUTION_RATIO = 2.0
+
+
 @dataclass(frozen=True)
 class TimeGrid:
     """``steps`` steps of ``step_s`` seconds from ``begin_s``; marginals live at step ends."""
@@ -265,6 +270,18 @@ class Model:
             "leg_free_flow_s_mean": mean(ff),
             "leg_model_min_s_mean": mean([k * dt for k in n]),
         }
+
+    def resolution_warning(self) -> str | None:
+        """One line when the time step is too coarse for the links the demand uses
+        (the model's minimum travel more than RESOLUTION_RATIO times free flow)."""
+        r = self.step_resolution()
+        ff, lo = r["leg_free_flow_s_mean"], r["leg_model_min_s_mean"]
+        if not ff or lo <= RESOLUTION_RATIO * ff:
+            return None
+        return (f"warning: a trip crosses {r['leg_links_mean']:.1f} links on average and the model moves a vehicle at most "
+                f"one link per {self.time.step_s:g} s step, so trips take at least {lo / 60:.1f} min in the model against "
+                f"{ff / 60:.1f} min at free flow ({r['links_shorter_than_step']} of {len(self.road_links)} links take less "
+                f"than a step); import with a shorter --step or a network with longer links for travel times the model resolves")
 
     def summary(self) -> dict:
         return {

@@ -12,6 +12,9 @@ Policy improvement:
 * ``em``: the EM re-estimate ``c_EM = E_q[N] / E_q[G]`` of each controlled rate, in its
   preconditioned-gradient form ``theta += lambda * grad log U / E_q[G]`` over-relaxed
   by ``lambda`` (ep-notes section 3), applied to every parameter.
+
+The reward (:func:`resolve_reward`): the duration-based Charypar-Nagel score where the
+model has activity plans, else the paper's linear reward.
 """
 from __future__ import annotations
 
