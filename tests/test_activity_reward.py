@@ -147,3 +147,7 @@ def test_resolved_reward():
     assert resolve_reward(plans, OptimizeConfig(objective="discounted", gamma=0.9)) == "linear"
     assert resolve_reward(trips_only, OptimizeConfig()) == "linear"
     assert resolve_reward(plans, OptimizeConfig(reward="linear")) == "linear"
+    morning = commute_model(steps=36)  # 6 h of 600 s
+    assert resolve_reward(morning, OptimizeConfig()) == "linear"
+    with pytest.raises(ConfigError, match="whole day"):
+        resolve_reward(morning, OptimizeConfig(reward="durations"))

@@ -252,7 +252,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--gamma", type=float, default=1.0, help="discount factor for --objective discounted")
     p.add_argument("--reward", choices=REWARDS, default=OptimizeConfig.reward,
                    help="durations: Charypar-Nagel's log score of each facility's mean activity duration inside opening "
-                        "hours (default with activity plans and --method adam); linear: presence in fixed activity "
+                        "hours (default with activity plans over a whole day and --method adam); linear: presence in fixed activity "
                         "windows (the paper's reward; default with --method em or --objective discounted)")
     p.add_argument("--route-interval", type=float, default=900.0, help="seconds per route-split control interval")
     p.add_argument("--signal-interval", type=float, default=900.0, help="seconds per signal control interval")

@@ -107,11 +107,20 @@ def resolve_reward(model: Model, config: OptimizeConfig) -> str:
     """The reward a run maximises.  Durations is what MATSim and ``validate`` score
     (SynthTown in SUMO, 5 seeds: 132.27 +- 0.05 against 131.99 +- 0.12 with the
     linear reward); the EM step and the discounted objective need a reward linear in
-    the counts, and trip-only demand has only the delay, the same in both."""
+    the counts, a horizon shorter than a day cuts every duration, and trip-only
+    demand has only the delay, the same in both."""
     if config.reward is not None:
+        if config.reward == "durations" and not whole_day(model):
+            raise ConfigError(f"--reward durations scores each activity's duration over the whole day, and the model covers "
+                              f"{model.time.steps * model.time.step_s / 3600:g} h; import the whole day or use --reward linear")
         return config.reward
-    linear_only = config.method == "em" or config.objective != "finite"
+    linear_only = config.method == "em" or config.objective != "finite" or not whole_day(model)
     return "linear" if linear_only or activity_terms(model) is None else "durations"
+
+
+def whole_day(model: Model) -> bool:
+    """Durations outside the horizon are unknown, so the duration score needs a day."""
+    return model.time.steps * model.time.step_s >= 24 * 3600.0
 
 
 def seed_everything(seed: int) -> None:
