@@ -75,6 +75,11 @@ def test_synthtown_report(st_report, st_run):
     for f in ("report.md", "distribution.png", "fidelity.png", "comparison.png", "distribution.csv"):
         assert (rep / f).stat().st_size > 0, f
     assert "| dedp |" in (rep / "report.md").read_text()
+    # SynthTown's links take longer than a step: no resolution warning; one is shown first
+    from dedp_sumo.replay.report import markdown
+
+    assert doc["model_warning"] is None and "Model resolution" not in (rep / "report.md").read_text()
+    assert "**Model resolution**: warning: too coarse\n" in markdown({**doc, "model_warning": "warning: too coarse"})
 
 
 @pytest.mark.slow

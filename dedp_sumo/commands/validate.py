@@ -240,6 +240,8 @@ def validate(
         "failed": failed,
         "model_value_per_agent": info.meta.get("value_per_agent"),
         "model_reward": info.meta.get("reward", "linear"),
+        # the model's travel times cannot be SUMO's where its step is too coarse for the links
+        "model_warning": model.resolution_warning(),
         "model_reward_per_agent": predicted_reward,
         "per_run": [{"policy": r.policy, "seed": r.seed, "ok": r.ok, "reason": r.reason, "wall_s": r.wall_s, "metrics": r.metrics}
                     for r in results],

@@ -78,6 +78,8 @@ def markdown(report: dict) -> str:
              f"({', '.join(map(str, report['seeds']))}), simulated {sc['begin_s']:g}-{sc['end_s']:g} s.  "
              "Mean ± half-width of the 95 % t-interval over the seeds; delay = timeLoss + departDelay "
              "(never inserted: end - depart), in SUMO vehicles.", ""]
+    if report.get("model_warning"):
+        lines += [f"**Model resolution**: {report['model_warning']}", ""]
     keys = ["delay_s", "travel_time_s", "waiting_time_s", "arrived", "never_inserted"]
     if any(p.get("score") is not None for p in report["policies"].values()):
         keys.append("score")
