@@ -50,6 +50,16 @@ def _time(s: str) -> float:
     return float(s)
 
 
+def _step(s: str) -> float | str:
+    """Seconds, or ``auto``."""
+    if s == "auto":
+        return s
+    try:
+        return float(s)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{s!r} is not seconds or auto") from None
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="dedp-sumo", description="Optimal traffic control by DEDP + expectation propagation, validated in SUMO.")
     p.add_argument("--version", action=_VersionAction, help="print the versions of dedp-sumo, torch, sumolib and libsumo")
@@ -61,7 +71,10 @@ def build_parser() -> argparse.ArgumentParser:
     imp.add_argument("--routes", type=Path, nargs="+", default=[], help="SUMO route/trip/flow files (with a .net.xml)")
     imp.add_argument("--begin", type=_time, help="simulation begin (s or HH:MM:SS); default from the .sumocfg or 0")
     imp.add_argument("--end", type=_time, help="simulation end; default from the .sumocfg or 24:00:00")
-    imp.add_argument("--step", type=float, default=60.0, help="model time step in seconds (default 60)")
+    imp.add_argument("--step", type=_step, default=60.0,
+                     help="model time step in seconds (default 60), or 'auto': the longest of 60, 30, 20, 15, 10, 6, 5, 4, 3, "
+                          "2, 1 s at which the demand's trips take at most twice their free-flow time in the model (a vehicle "
+                          "crosses at most one link per step)")
     imp.add_argument("--sample-factor", type=float, default=1.0, help="each modelled individual stands for 1/f vehicles; capacities are scaled by f")
     imp.add_argument("--route-choice", choices=("destination", "any"), default="destination",
                      help="which splits optimize may control: 'destination' (default) only where the through traffic is bound "

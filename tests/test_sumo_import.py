@@ -423,6 +423,28 @@ def test_import_warns_when_the_step_cannot_resolve_the_links(tmp_path, capsys):
     assert res["links_shorter_than_step"] == 0 and res["leg_model_min_s_mean"] < res["leg_free_flow_s_mean"]
 
 
+def test_step_auto_is_the_longest_step_that_resolves_the_trips(tmp_path, capsys):
+    """The warning names the step that fixes it, and ``--step auto`` imports with it:
+    on the grid 20 s (5.4 links x 20 s = 108 s within twice the 72 s of free flow),
+    while the next longer step, 30 s, still warns."""
+    from dedp_sumo.model.core import STEP_LADDER
+
+    cfg = GRID / "grid.sumocfg"
+    rc, _, err = run_cli(["import-network", cfg, "-o", tmp_path / "g60.json.gz"], capsys)
+    assert rc == 0 and "import with --step 20 (or --step auto)" in err
+    rc, out, err = run_cli(["import-network", cfg, "--step", "auto", "-o", tmp_path / "auto.json.gz", "--json"], capsys)
+    assert rc == 0 and err == ""
+    summary = json.loads(out)
+    assert summary["step_s"] == 20.0 and summary["steps"] == 180 and summary["resolution"]["resolving_step_s"] == 20.0
+    longer = STEP_LADDER[STEP_LADDER.index(20.0) - 1]
+    rc, _, err = run_cli(["import-network", cfg, "--step", f"{longer:g}", "-o", tmp_path / "g30.json.gz"], capsys)
+    assert rc == 0 and "warning: a trip crosses 5.4 links" in err
+    with pytest.raises(SystemExit) as bad:
+        run_cli(["import-network", cfg, "--step", "soon", "-o", tmp_path / "x.json.gz"], capsys)
+    assert bad.value.code == 2 and "'soon' is not seconds or auto" in capsys.readouterr().err
+    assert not (tmp_path / "x.json.gz").exists()
+
+
 def test_optimize_repeats_the_resolution_warning(tmp_path, capsys):
     model_file = tmp_path / "g60.json.gz"
     assert run_cli(["import-network", GRID / "grid.sumocfg", "-o", model_file], capsys)[0] == 0

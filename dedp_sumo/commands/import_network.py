@@ -29,30 +29,44 @@ def import_network(
     routes: Sequence[Path] = (),
     begin_s: float | None = None,
     end_s: float | None = None,
-    step_s: float = 60.0,
+    step_s: float | str = 60.0,
     sample_factor: float = 1.0,
     route_choice: str = "destination",
 ) -> Model:
-    """Read ``source`` (+ demand), build the model and write it atomically to ``output``."""
-    if step_s <= 0:
-        raise ConfigError(f"--step {step_s}: the time step must be positive seconds")
-    fmt = detect_format(Path(source))
-    if fmt == "matsim":
-        from dedp_sumo.importers.matsim import import_matsim
+    """Read ``source`` (+ demand), build the model and write it atomically to ``output``.
 
-        if routes:
-            raise ConfigError("--routes is for SUMO networks; MATSim demand goes in --plans")
-        model = import_matsim(Path(source), plans, begin_s=begin_s, end_s=end_s, step_s=step_s, sample_factor=sample_factor,
-                              route_choice=route_choice)
+    ``step_s="auto"``: the longest step (of :data:`~dedp_sumo.model.core.STEP_LADDER`)
+    at which the demand's trips take at most RESOLUTION_RATIO times their free-flow
+    time in the model (:meth:`Model.step_resolution`)."""
+    if step_s == "auto":
+        # routes and link times do not depend on the step, so a first build finds it
+        model = _import(Path(source), plans, routes, begin_s, end_s, 60.0, sample_factor, route_choice)
+        step_s = model.step_resolution()["resolving_step_s"]
+        if step_s != model.time.step_s:
+            model = _import(Path(source), plans, routes, begin_s, end_s, step_s, sample_factor, route_choice)
     else:
-        from dedp_sumo.importers.sumo import import_sumo
-
-        if plans is not None:
-            raise ConfigError("--plans is for MATSim networks; SUMO demand goes in --routes")
-        model = import_sumo(Path(source), [Path(r) for r in routes], begin_s=begin_s, end_s=end_s, step_s=step_s,
-                            sample_factor=sample_factor, route_choice=route_choice)
+        if not isinstance(step_s, (int, float)) or not step_s > 0:
+            raise ConfigError(f"--step {step_s}: the time step must be positive seconds or auto")
+        model = _import(Path(source), plans, routes, begin_s, end_s, float(step_s), sample_factor, route_choice)
     if model.sumo_config and os.path.isabs(model.sumo_config):
         # the model file names its scenario relative to itself (Model.sumo_config)
         model = dataclasses.replace(model, sumo_config=os.path.relpath(model.sumo_config, Path(output).resolve().parent))
     save_model(model, output)
     return model
+
+
+def _import(source: Path, plans, routes, begin_s, end_s, step_s: float, sample_factor: float, route_choice: str) -> Model:
+    fmt = detect_format(source)
+    if fmt == "matsim":
+        from dedp_sumo.importers.matsim import import_matsim
+
+        if routes:
+            raise ConfigError("--routes is for SUMO networks; MATSim demand goes in --plans")
+        return import_matsim(source, plans, begin_s=begin_s, end_s=end_s, step_s=step_s, sample_factor=sample_factor,
+                             route_choice=route_choice)
+    from dedp_sumo.importers.sumo import import_sumo
+
+    if plans is not None:
+        raise ConfigError("--plans is for MATSim networks; SUMO demand goes in --routes")
+    return import_sumo(source, [Path(r) for r in routes], begin_s=begin_s, end_s=end_s, step_s=step_s,
+                       sample_factor=sample_factor, route_choice=route_choice)

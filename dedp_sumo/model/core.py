@@ -204,6 +204,18 @@ class Scoring:
 #: model travel time (one step per link crossed) against free flow above which the
 #: model warns (Model.resolution_warning)
 RESOLUTION_RATIO = 2.0
+#: the steps ``--step auto`` chooses from (s): each divides a minute, so step ends fall
+#: on whole minutes, as SUMO's and MATSim's outputs are usually binned
+STEP_LADDER = (60.0, 30.0, 20.0, 15.0, 10.0, 6.0, 5.0, 4.0, 3.0, 2.0, 1.0)
+
+
+def resolving_step(leg_links_mean: float, leg_free_flow_s_mean: float) -> float:
+    """The longest step of STEP_LADDER at which a leg's model minimum (one step per
+    link) is within RESOLUTION_RATIO of its free-flow time (1 s if none is)."""
+    if leg_links_mean <= 0 or leg_free_flow_s_mean <= 0:
+        return STEP_LADDER[0]
+    bound = RESOLUTION_RATIO * leg_free_flow_s_mean / leg_links_mean
+    return next((s for s in STEP_LADDER if s <= bound + 1e-9), STEP_LADDER[-1])
 
 
 @dataclass(frozen=True)
@@ -269,6 +281,7 @@ class Model:
             "leg_links_mean": mean(n),
             "leg_free_flow_s_mean": mean(ff),
             "leg_model_min_s_mean": mean([k * dt for k in n]),
+            "resolving_step_s": resolving_step(mean(n), mean(ff)),
         }
 
     def resolution_warning(self) -> str | None:
@@ -278,10 +291,12 @@ class Model:
         ff, lo = r["leg_free_flow_s_mean"], r["leg_model_min_s_mean"]
         if not ff or lo <= RESOLUTION_RATIO * ff:
             return None
+        fix = r["resolving_step_s"]
         return (f"warning: a trip crosses {r['leg_links_mean']:.1f} links on average and the model moves a vehicle at most "
                 f"one link per {self.time.step_s:g} s step, so trips take at least {lo / 60:.1f} min in the model against "
                 f"{ff / 60:.1f} min at free flow ({r['links_shorter_than_step']} of {len(self.road_links)} links take less "
-                f"than a step); import with a shorter --step or a network with longer links for travel times the model resolves")
+                f"than a step); import with --step {fix:g} (or --step auto) or a network with longer links for travel "
+                f"times the model resolves")
 
     def summary(self) -> dict:
         return {

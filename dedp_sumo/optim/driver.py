@@ -72,8 +72,12 @@ class OptimizeConfig:
     #: (inference/signal_timing.py)
     signal_timing: str = "share"
     departure_interval_s: float | None = None
-    converge_window: int = 10
-    converge_tol: float = 1e-3  # relative gain over the window, per agent and episode
+    #: converged: the value gained less than ``converge_tol`` (relative) over the last
+    #: ``converge_window`` epochs.  Five epochs at 5e-4 is the same gain per epoch as
+    #: ten at 1e-3, and stops SynthTown at epoch 10 instead of 15, where the value had
+    #: levelled off (0.03 per agent gained in those five epochs)
+    converge_window: int = 5
+    converge_tol: float = 5e-4
     #: ... and the window's gain is at most this share of the gain since epoch 0: slow,
     #: steady progress (the EM step on SynthTown: +0.3 per epoch from the start) is no
     #: convergence
