@@ -33,17 +33,43 @@ PROGRAM = """<additional>
 
 
 @pytest.mark.sumo
-def test_step_green_is_what_sumo_runs(tmp_path):
+@pytest.mark.parametrize("scale, shift", [(None, None), (0.5, 23.0)])
+def test_step_green_is_what_sumo_runs(tmp_path, scale, shift):
+    """Without a learned cycle, A0 runs its own program (offset 17 s, greens 30/54 s);
+    with one, the program ``optimize`` exports for it (greens x 0.5, offset + 23 s: whole seconds, as SUMO steps)."""
+    from dedp_sumo.replay.sumo_outputs import write_signal_programs
+
     sumo = sumo_binary("sumo")
     if sumo is None:
         pytest.skip("sumo not installed")
-    offset, g0, g1, end, dt = 17.0, 30.0, 54.0, 450, 10.0  # 5 whole cycles
+    offset, g0, g1, end, dt = 17.0, 30.0, 54.0, 450, 10.0  # 5 whole cycles of 90 s
     add = tmp_path / "t.add.xml"
     out = tmp_path / "tls.xml"
     add.write_text(PROGRAM.format(offset=offset, g0=g0, g1=g1, out=out))
+    files = [add]
+    model = import_sumo(REPO / "networks" / "grid" / "grid.sumocfg", [])
+    sp = next(s for s in model.signals if s.id == "A0")
+    sp = dataclasses.replace(sp, offset_s=offset, phases=tuple(dataclasses.replace(p, duration_s=d)
+                                                              for p, d in zip(sp.phases, (g0, 3.0, g1, 3.0))))
+    model = dataclasses.replace(model, signals=(sp,) + tuple(s for s in model.signals if s.id != "A0"),
+                                time=TimeGrid(0.0, dt, end // int(dt)))
+    cm = compile_model(model, dtype=torch.float64)
+    timing = SignalTiming(model, cm, lost_s=0.0)
+    shares = cm.phase_default.clone()
+    shares[0], shares[1] = g0 / 90.0, g1 / 90.0  # A0 is signal 0: its green phases come first
+    sc = sh = None
+    if scale is not None:
+        n = len(model.signals)
+        sc = torch.ones(n, dtype=torch.float64)
+        sh = torch.zeros(n, dtype=torch.float64)
+        sc[0], sh[0] = scale, shift
+        learned = tmp_path / "learned.add.xml"
+        write_signal_programs(model, shares[:, None].numpy(), float(end), learned, sc.numpy(), sh.numpy())
+        files.insert(0, learned)  # A0's learned program, then the state recorder
+        add.write_text(f'<additional><timedEvent type="SaveTLSStates" source="A0" dest="{out}"/></additional>')
     net = REPO / "networks" / "grid" / "grid.net.xml"
-    subprocess.run([sumo, "-n", str(net), "-a", str(add), "--end", str(end), "--no-step-log", "true"], check=True,
-                   capture_output=True, timeout=120)
+    subprocess.run([sumo, "-n", str(net), "-a", ",".join(map(str, files)), "--end", str(end), "--no-step-log", "true"],
+                   check=True, capture_output=True, timeout=120)
     # SUMO writes the state at every switch: per second, is phase 0 (resp. 2) showing?
     switches = [(float(el.get("time")), el.get("state")) for ev, el in iter_elements(out) if ev == "end" and el.tag == "tlsState"]
     per_s = np.zeros((2, end))
@@ -53,21 +79,15 @@ def test_step_green_is_what_sumo_runs(tmp_path):
                 per_s[k, int(t0):int(t1)] = 1.0
     first = int(switches[0][0])  # SUMO writes from its first switch on
     measured = per_s.reshape(2, -1, int(dt)).mean(2)  # [2, steps]
-
-    model = import_sumo(REPO / "networks" / "grid" / "grid.sumocfg", [])
-    sp = next(s for s in model.signals if s.id == "A0")
-    sp = dataclasses.replace(sp, offset_s=offset, phases=tuple(dataclasses.replace(p, duration_s=d)
-                                                              for p, d in zip(sp.phases, (g0, 3.0, g1, 3.0))))
-    model = dataclasses.replace(model, signals=(sp,) + tuple(s for s in model.signals if s.id != "A0"),
-                                time=TimeGrid(0.0, dt, end // int(dt)))
-    cm = compile_model(model, dtype=torch.float64)
-    timing = SignalTiming(model, cm)
-    shares = torch.zeros(len(cm.phase_signal), dtype=torch.float64)
-    shares[0], shares[1] = g0 / 90.0, g1 / 90.0  # A0 is signal 0: its green phases come first
-    got = torch.stack([timing.green_at(shares, t)[:2] for t in range(cm.H)], 1).numpy()
+    got = torch.stack([timing.green_at(shares, t, sc, sh)[:2] for t in range(cm.H)], 1).numpy()
     steps = slice(first // int(dt) + 1, None)  # whole steps after SUMO's first record
     assert np.abs(got[:, steps] - measured[:, steps]).max() < 1e-9, (got[:, :12], measured[:, :12])
-    assert got.sum(0).max() <= 1.0 + 1e-12 and abs(got[0].mean() - g0 / 90.0) < 1e-9
+    assert got.sum(0).max() <= 1.0 + 1e-12
+    if scale is None:
+        assert abs(got[0].mean() - g0 / 90.0) < 1e-9
+    else:
+        # the learned program: greens 15 and 27 s in a 48 s cycle
+        assert abs(got[0, steps].mean() - per_s[0, first + 10:].mean()) < 0.02 and got[0].mean() < g0 / 90.0
 
 
 def test_step_green_gradient_and_average():
@@ -79,7 +99,7 @@ def test_step_green_gradient_and_average():
     # step boundaries
     model = dataclasses.replace(model, time=TimeGrid(3.0, 10.0, 90))
     cm = compile_model(model, dtype=torch.float64)
-    timing = SignalTiming(model, cm)
+    timing = SignalTiming(model, cm, lost_s=0.0)
     # +-0.03 on each signal's two greens: the cycles stay 90 s
     alt = torch.tensor([0.03, -0.03], dtype=torch.float64).repeat(len(cm.phase_default) // 2)
     assert torch.equal(cm.phase_signal[::2], cm.phase_signal[1::2])
@@ -95,3 +115,42 @@ def test_step_green_gradient_and_average():
         e[i] = h
         fd = (float(total(shares + e)) - float(total(shares - e))) / (2 * h)
         assert fd == pytest.approx(float(g[i]), rel=1e-5, abs=1e-8)
+
+
+def test_lost_time_and_offset_gradient():
+    """With the start-up lost time every green loses its first seconds (over whole
+    cycles the step greens average to (share x cycle - lost) / cycle), and the value
+    is differentiable in the offsets: autograd against finite differences."""
+    model = import_sumo(REPO / "networks" / "grid" / "grid.sumocfg", [])
+    model = dataclasses.replace(model, time=TimeGrid(3.0, 10.0, 90))
+    cm = compile_model(model, dtype=torch.float64)
+    timing = SignalTiming(model, cm)
+    assert timing.lost_s == 2.0
+    shares = cm.phase_default.clone()
+    mean = torch.stack([timing.green_at(shares, t) for t in range(cm.H)]).mean(0)
+    assert torch.allclose(mean, shares - 2.0 / 90.0, atol=1e-12)
+    n = len(model.signals)
+    scale = torch.full((n,), 0.5, dtype=torch.float64)  # 48 s cycles: steps cut the greens anywhere
+    # offsets that put no switch on a step boundary, where the step green has a kink
+    shift = (0.37 + 2.3 * torch.arange(n, dtype=torch.float64)).requires_grad_()
+    w = torch.linspace(0.5, 2.0, cm.H, dtype=torch.float64)
+    total = lambda o: sum(w[t] * timing.green_at(shares, t, scale, o).square().sum() for t in range(cm.H))
+    g, = torch.autograd.grad(total(shift), shift)
+    assert float(g.abs().max()) > 1e-4  # the offsets matter
+    h = 1e-6
+    for i in (0, 3, 9, 15):
+        e = torch.zeros_like(shift)
+        e[i] = h
+        fd = (float(total(shift + e)) - float(total(shift - e))) / (2 * h)
+        assert fd == pytest.approx(float(g[i]), rel=1e-5, abs=1e-8)
+
+
+def test_cycles_need_cycle_timing_and_a_table():
+    from dedp_sumo.errors import ConfigError
+    from dedp_sumo.optim.driver import OptimizeConfig
+
+    with pytest.raises(ConfigError, match="add --signal-timing cycle"):
+        OptimizeConfig(controls=("cycles",)).validate()
+    with pytest.raises(ConfigError, match="use --policy table"):
+        OptimizeConfig(controls=("signals", "cycles"), signal_timing="cycle", policy="nn").validate()
+    OptimizeConfig(controls=("signals", "cycles"), signal_timing="cycle").validate()

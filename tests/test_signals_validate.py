@@ -119,3 +119,45 @@ def test_a_known_gain_is_written_and_sumo_confirms_it(tmp_path, sumo_home):
     # a clear gain, beyond the seeds' intervals
     assert dedp["interval95"]["delay_s"][1] < orig["interval95"]["delay_s"][0]
     assert dedp["delay_s"] < 0.5 * orig["delay_s"]
+
+
+def test_a_shorter_cycle_is_found_and_sumo_confirms_it(tmp_path):
+    """One crossing, 400 veh/h west-east and 400 veh/h north-south on one lane each,
+    under netconvert's program for a 150 s cycle (72 s greens): far more capacity than
+    demand, so drivers mostly wait for the other direction's long green.  With
+    ``--signal-timing cycle`` the model sees that red time; the cycle search cuts the
+    greens (``--controls cycles``), the learned program is written, and SUMO measures
+    less delay."""
+    from conftest import netconvert_plain
+
+    from dedp_sumo.cli import main
+    from dedp_sumo.commands.validate import validate
+
+    net = netconvert_plain(tmp_path / "cross.net.xml", """
+        <node id="C" x="0" y="0" type="traffic_light"/>
+        <node id="W" x="-300" y="0"/><node id="E" x="300" y="0"/><node id="N" x="0" y="300"/><node id="S" x="0" y="-300"/>
+        """, "\n".join(f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="1" speed="13.89"/>'
+                       for a, b in ("WC", "CE", "EC", "CW", "NC", "CS", "SC", "CN")),
+        "--no-turnarounds", "true", "--tls.cycle.time", "150")
+    (tmp_path / "cross.rou.xml").write_text(
+        '<routes>\n'
+        '    <flow id="we" begin="0" end="900" vehsPerHour="400" from="WC" to="CE" departLane="best" departSpeed="max"/>\n'
+        '    <flow id="ns" begin="0" end="900" vehsPerHour="400" from="NC" to="CS" departLane="best" departSpeed="max"/>\n'
+        '</routes>\n')
+    cfg = tmp_path / "cross.sumocfg"
+    cfg.write_text(f'<configuration><input><net-file value="{net.name}"/><route-files value="cross.rou.xml"/></input>'
+                   f'<time><begin value="0"/><end value="1200"/></time></configuration>')
+    model_file = tmp_path / "cross.json.gz"
+    assert main(["import-network", str(cfg), "--step", "5", "-o", str(model_file)]) == 0
+    run = tmp_path / "run"
+    assert main(["optimize", str(model_file), "--controls", "cycles", "--signal-timing", "cycle", "--epochs", "3",
+                 "--no-progress", "-o", str(run)]) == 0
+    doc = json.loads((run / "run.json").read_text())
+    search, fb = doc["cycle_search"], doc["fallback"]
+    values = dict(zip(search["factors"], search["values"]))
+    assert search["chosen"] < 0.8 and values[search["chosen"]] > values[1.0]
+    assert fb["fallen_back"] == [] and (run / "signals.add.xml").is_file()
+    rep = validate(run, tmp_path / "report", runs=SEEDS, baselines=("original",), workers=2, progress=False).report
+    orig, dedp = rep["policies"]["original"], rep["policies"]["dedp"]
+    assert rep["failed"] == [] and orig["runs_ok"] == dedp["runs_ok"] == SEEDS
+    assert dedp["interval95"]["delay_s"][1] < orig["interval95"]["delay_s"][0]

@@ -219,7 +219,8 @@ def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run
     run_dir.mkdir(parents=True, exist_ok=True)
     written = []
     if "signals" in controls and model.signals:
-        write_signal_programs(model, tables["green"], tables["signal_interval_s"], run_dir / "signals.add.xml")
+        write_signal_programs(model, tables["green"], tables["signal_interval_s"], run_dir / "signals.add.xml",
+                              tables.get("cycle_scale"), tables.get("offset_shift"))
         written.append("signals.add.xml")
     if ("departures" in controls or "routes" in controls) and model.agents:
         write_routes_from_tables(model, tables, run_dir / "routes.rou.xml", _id_map(model_file, model),
@@ -555,7 +556,8 @@ def rescore(out_dir: Path, sumo: SumoScoring, *, progress: bool = True) -> Bench
             raise ConfigError(f"{rd / 'policy.pt'}: not found; the benchmark ran with --no-replay, rerun it without")
         tables = {k: (v.cpu().numpy() if isinstance(v, torch.Tensor) else v) for k, v in load_policy(rd / "policy.pt")["tables"].items()}
         if "signals" in controls and model.signals:
-            write_signal_programs(model, tables["green"], tables["signal_interval_s"], rd / "signals.add.xml")
+            write_signal_programs(model, tables["green"], tables["signal_interval_s"], rd / "signals.add.xml",
+                                  tables.get("cycle_scale"), tables.get("offset_shift"))
         if ("departures" in controls or "routes" in controls) and model.agents:
             write_routes_from_tables(model, tables, rd / "routes.rou.xml", _id_map(model_file, model),
                                      departures="departures" in controls)

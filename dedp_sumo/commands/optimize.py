@@ -27,7 +27,7 @@ from dedp_sumo.model.io import load_model
 from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig
 from dedp_sumo.optim.export import policy_tables, save_policy
 from dedp_sumo.optim.fallback import MIN_GAIN_S_PER_AGENT
-from dedp_sumo.optim.policies import CONTROLS
+from dedp_sumo.optim.policies import CONTROLS, CYCLES
 
 CHECKPOINT = "checkpoint.pt"
 
@@ -137,7 +137,8 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     decision = decide(opt, fallback_margin_s) if fallback_margin_s is not None else None
     fallen = decision.fallen_back if decision is not None else ()
     # adaptive programs are kept as they are unless the fallback is off
-    adaptive = set(adaptive_signals(model)) if decision is not None and "signals" in opt.config.controls else set()
+    signal_kinds = [k for k in ("signals", CYCLES) if k in opt.config.controls]
+    adaptive = set(adaptive_signals(model)) if decision is not None and signal_kinds else set()
     changed = bool(fallen) or bool(adaptive)
     traj = decision.trajectory if changed else opt.evaluate()
     tables = policy_tables(opt, traj)
@@ -163,20 +164,22 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     _plot_training(opt, run_dir / "training.png")
     written.append("training.png")
     omitted = []
-    if "signals" in opt.config.controls and model.signals:
-        if "signals" in fallen or len(adaptive) == len(model.signals):
+    if signal_kinds and model.signals:
+        if all(k in fallen for k in signal_kinds) or len(adaptive) == len(model.signals):
             omitted.append("signals.add.xml")
         else:
             from dedp_sumo.replay.sumo_outputs import write_signal_programs
 
             sig_model, green = model, tables["green"]
+            scale, shift = tables.get("cycle_scale"), tables.get("offset_shift")
             if adaptive:
                 # only the fixed-time programs are rewritten; SUMO keeps running the others
                 keep = [i for i in range(len(model.signals)) if i not in adaptive]
                 rows = np.concatenate([np.arange(sum(len(s.green_phases) for s in model.signals[:i]),
                                                  sum(len(s.green_phases) for s in model.signals[:i + 1])) for i in keep])
                 sig_model, green = replace(model, signals=tuple(model.signals[i] for i in keep)), np.asarray(green)[rows]
-            write_signal_programs(sig_model, green, tables["signal_interval_s"], run_dir / "signals.add.xml")
+                scale, shift = (None if a is None else np.asarray(a)[keep] for a in (scale, shift))
+            write_signal_programs(sig_model, green, tables["signal_interval_s"], run_dir / "signals.add.xml", scale, shift)
             written.append("signals.add.xml")
     if ("departures" in opt.config.controls or "routes" in opt.config.controls) and model.agents:
         # the route file carries departures and routes; it is left out when every
@@ -199,6 +202,8 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
            "reward": opt.reward, "config": asdict(opt.config), "outputs": written}
     if decision is not None:
         doc["fallback"] = {**decision.to_json(), "omitted": omitted}
+    if opt.cycle_search is not None:
+        doc["cycle_search"] = opt.cycle_search
     with atomic_write(run_dir / "run.json") as fh:
         json.dump(doc, fh, indent=2)
     return tuple(written)
@@ -239,7 +244,9 @@ def _plot_training(opt: EPOptimizer, path: Path) -> None:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", type=Path, help="model file from import-network")
-    p.add_argument("--controls", default=",".join(CONTROLS), help="comma list of departures,routes,signals (default all)")
+    p.add_argument("--controls", default=",".join(CONTROLS),
+                   help="comma list of departures,routes,signals (green shares) (default all), and cycles (every signal "
+                        "program's cycle length and offset; needs --signal-timing cycle)")
     p.add_argument("--policy", choices=("table", "nn"), default="table", help="time-varying table or neural network mu(s_t)")
     p.add_argument("--epochs", type=int, default=None, help="epochs to run (default: until converged, at most --max-epochs)")
     p.add_argument("--max-epochs", type=int, default=200)
@@ -258,7 +265,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--signal-interval", type=float, default=900.0, help="seconds per signal control interval")
     p.add_argument("--signal-timing", choices=SIGNAL_TIMINGS, default=OptimizeConfig.signal_timing,
                    help="share: each step sees a phase's green share of the cycle (fluid average); cycle: the part of "
-                        "each step the phase is green as the program runs (red time, offsets; for steps shorter than the cycle)")
+                        "each step the phase is green as the program runs (red time, offsets, 2 s start-up lost time; for "
+                        "steps shorter than the cycle)")
     p.add_argument("--fallback-margin", type=float, default=MIN_GAIN_S_PER_AGENT, metavar="SECONDS",
                    help="write the scenario's own controls of a kind unless the model predicts the learned ones save "
                         f"more than this much travel per agent (default {MIN_GAIN_S_PER_AGENT:g} s)")

@@ -216,7 +216,7 @@ class Engine:
         """``ctrl`` with each phase's green as step t sees it (see SignalTiming)."""
         if self.timing is None or t is None:
             return ctrl
-        return StepControls(ctrl.dep_prob, ctrl.split, self.timing.green_at(ctrl.green, t))
+        return StepControls(ctrl.dep_prob, ctrl.split, self.timing.green_at(ctrl.green, t, ctrl.cycle_scale, ctrl.offset_shift))
 
     def core(self, alphas, betas, ctrl: StepControls, w, t: int | None = None):
         """One step forward: (new alphas, flows, departures, means, expected reward)."""

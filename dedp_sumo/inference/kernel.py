@@ -39,6 +39,16 @@ class StepControls:
     dep_prob: torch.Tensor  # [n_departures] probability that one individual leaves in the step
     split: torch.Tensor  # [E] share of the source's sending flow per event
     green: torch.Tensor  # [P] green share of the cycle per green phase
+    #: with cycle timing (inference/signal_timing.py) only: [n_signals] factor on each
+    #: program's green time (its cycle changes by the same green time) and seconds
+    #: added to its offset; None: the program's own
+    cycle_scale: torch.Tensor | None = None
+    offset_shift: torch.Tensor | None = None
+
+    def map(self, fn) -> "StepControls":
+        """``fn`` applied to every control that is set."""
+        return StepControls(*(None if v is None else fn(v) for v in
+                              (self.dep_prob, self.split, self.green, self.cycle_scale, self.offset_shift)))
 
 
 def _sending(cm: CompiledModel, b, k: torch.Tensor, p_dep_flat: torch.Tensor) -> torch.Tensor:

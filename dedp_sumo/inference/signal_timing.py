@@ -10,6 +10,14 @@ share times the program's cycle, yellow and all-red phases keep their durations,
 the cycle repeats.  The green seen by step ``[t, t + dt)`` is the part of the step
 inside the phase's green windows, which is piecewise linear, and so differentiable
 almost everywhere, in the shares (and in the phase starts they shift).
+
+The same holds for a program's cycle and offset, which the optimizer may learn under
+cycle timing (:class:`~dedp_sumo.inference.kernel.StepControls` ``cycle_scale`` and
+``offset_shift``): every green phase's time is multiplied by the signal's scale, the
+yellow and all-red phases keep theirs, and the offset moves by the shift.  On the
+bundled grid at 5 s steps the model's value rises as netgenerate's programs are cut
+from 90 to 60, 40 and 29 s cycles, and SUMO's delay falls from 105 s to 87, 91 and 84 s
+(1 seed); the model puts 29 s at 18 s less delay per vehicle than 90 s, SUMO at 21 s.
 """
 from __future__ import annotations
 
@@ -20,11 +28,23 @@ from dedp_sumo.inference.compiled import CompiledModel
 from dedp_sumo.model.core import Model
 
 
-class SignalTiming:
-    """Maps green shares of the cycle [P] to green shares of one step [P]."""
+#: seconds at the start of every green that a queue does not discharge (the start-up
+#: lost time of the Highway Capacity Manual; SUMO's vehicles accelerate from a stop
+#: too).  Without it the model's best cycle on the bundled grid was the shortest one
+#: allowed (19 s: 88 s of delay in SUMO, against 84 s at 29 s and 79 s at 22 s with
+#: offsets)
+STARTUP_LOST_S = 2.0
 
-    def __init__(self, model: Model, cm: CompiledModel):
+
+class SignalTiming:
+    """Maps green shares of the cycle [P] to green shares of one step [P].
+
+    ``lost_s``: the first seconds of every green count as red (STARTUP_LOST_S; 0 gives
+    the signal states SUMO shows)."""
+
+    def __init__(self, model: Model, cm: CompiledModel, lost_s: float = STARTUP_LOST_S):
         dev, dt = cm.device, cm.dtype
+        self.lost_s = float(lost_s)
         n = max((len(s.phases) for s in model.signals), default=0)
         fixed = np.zeros((len(model.signals), n))
         slot_sig, slot_pos = [], []
@@ -43,17 +63,24 @@ class SignalTiming:
         self.offset = torch.as_tensor([s.offset_s for s in model.signals], dtype=dt, device=dev)
         self.begin_s, self.step_s = model.time.begin_s, model.time.step_s
 
-    def green_at(self, shares: torch.Tensor, t: int) -> torch.Tensor:
+    def green_at(self, shares: torch.Tensor, t: int, scale: torch.Tensor | None = None,
+                 shift: torch.Tensor | None = None) -> torch.Tensor:
         """The share of step t (``[begin + t dt, begin + (t + 1) dt)``) each green phase
-        is green, for green shares of the cycle ``shares`` ([P], or [B, P] per run)."""
+        is green, for green shares of the cycle ``shares`` ([P], or [B, P] per run), the
+        signals' green time scaled by ``scale`` and offsets moved by ``shift`` seconds
+        ([n_signals] each, or [B, n_signals]; None: the programs' own)."""
         if not shares.numel():
             return shares
         d = shares * self.cycle[self.sig]
-        D = self.fixed.expand(*shares.shape[:-1], *self.fixed.shape).clone()
+        if scale is not None:
+            d = d * scale[..., self.sig]
+        D = self.fixed.expand(*d.shape[:-1], *self.fixed.shape).clone()
         D[..., self.sig, self.pos] = d
         start = (D.cumsum(-1) - D)[..., self.sig, self.pos]
         cycle = D.sum(-1)[..., self.sig].clamp(min=1e-9)
-        a = self.begin_s + t * self.step_s - self.offset[self.sig] - start
+        offset = self.offset[self.sig] if shift is None else self.offset[self.sig] + shift[..., self.sig]
+        a = self.begin_s + t * self.step_s - offset - start - self.lost_s
+        d = (d - self.lost_s).clamp(min=0.0)  # the effective green, from lost_s into the phase
 
         def green_before(u):  # green time of the phase in [0, u) of its periodic layout
             k = torch.floor(u / cycle)

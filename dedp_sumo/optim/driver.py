@@ -33,7 +33,7 @@ from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, Trajectory,
 from dedp_sumo.inference.signal_timing import SignalTiming
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.reward import activity_terms
-from dedp_sumo.optim.policies import CONTROLS, ControlMap, NNPolicy, TablePolicy
+from dedp_sumo.optim.policies import CONTROLS, CYCLES, ControlMap, NNPolicy, TablePolicy
 
 
 #: what the optimizer maximises (``--reward``)
@@ -84,9 +84,13 @@ class OptimizeConfig:
     converge_share: float = 0.05
 
     def validate(self) -> None:
-        bad = [c for c in self.controls if c not in CONTROLS]
+        bad = [c for c in self.controls if c not in CONTROLS + (CYCLES,)]
         if bad:
-            raise ConfigError(f"--controls: unknown control(s) {', '.join(bad)}; choose from {', '.join(CONTROLS)}")
+            raise ConfigError(f"--controls: unknown control(s) {', '.join(bad)}; choose from {', '.join(CONTROLS + (CYCLES,))}")
+        if CYCLES in self.controls and self.signal_timing != "cycle":
+            raise ConfigError("--controls cycles: the fluid green share sees no cycle or offset; add --signal-timing cycle")
+        if CYCLES in self.controls and self.policy != "table":
+            raise ConfigError("--controls cycles: a cycle plan is one table for the whole horizon; use --policy table")
         if self.policy not in ("table", "nn"):
             raise ConfigError(f"--policy {self.policy}: choose table or nn")
         if self.method not in ("adam", "em"):
@@ -133,6 +137,11 @@ def seed_everything(seed: int) -> None:
     torch.manual_seed(seed)
 
 
+#: common factors on every program's green time that search_cycles values (1: the
+#: programs' own); the grid's 84 s of green in a 90 s cycle become 14-174 s cycles
+CYCLE_FACTORS = (0.1, 0.15, 0.2, 0.27, 0.35, 0.45, 0.6, 0.8, 1.0, 1.25, 1.6, 2.0)
+
+
 class EPOptimizer:
     """State of one optimisation run; ``epoch()`` does one evaluate+improve step."""
 
@@ -144,7 +153,8 @@ class EPOptimizer:
         pos = torch.as_tensor([int(self.cm.position[d.facility]) for d in model.departures], dtype=torch.long, device=self.cm.device)
         timing = SignalTiming(model, self.cm) if config.signal_timing == "cycle" and model.signals else None
         self.engine = Engine(self.cm, pos, timing=timing)
-        self.cmap = ControlMap(model, self.cm, config.controls, config.route_interval_s, config.signal_interval_s, config.departure_interval_s)
+        self.cmap = ControlMap(model, self.cm, config.controls, config.route_interval_s, config.signal_interval_s, config.departure_interval_s,
+                               cycle_control=timing is not None)
         self.policy = TablePolicy(self.cmap) if config.policy == "table" else NNPolicy(self.cmap)
         self.params = [p for p in self.policy.parameters() if p.requires_grad]
         self.reward = resolve_reward(model, config)
@@ -155,9 +165,11 @@ class EPOptimizer:
         if config.method == "em":
             if config.policy != "table":
                 raise ConfigError("--method em re-estimates table rates; use --policy table (or --method adam for nn)")
-            self._sig_opt = torch.optim.Adam([self.policy.sig], lr=lr)
+            self._sig_opt = torch.optim.Adam([self.policy.sig, self.policy.off], lr=lr)
         self.betas = None
         self.refresh_snapshot = None
+        #: what search_cycles valued (cycle control only): factors, values, the chosen one
+        self.cycle_search: dict | None = None
         self.epoch_index = 0
         self.history: list[dict] = []
         self.population = max(1.0, float(self.cm.x0.sum()))
@@ -185,10 +197,30 @@ class EPOptimizer:
         self.refresh_snapshot = {"epoch": self.epoch_index, "policy": {k: v.detach().clone() for k, v in self.policy.state_dict().items()}}
 
     # -- improvement -------------------------------------------------------------
+    @torch.no_grad()
+    def search_cycles(self) -> None:
+        """Cut or stretch every program's green time by one common factor: the
+        CYCLE_FACTORS (within each signal's bounds) are valued in the model and the best
+        is kept.  Under cycle timing the model sees the red time a cycle's length costs
+        (the bundled grid at 5 s steps: the value rises steadily from a 107 s cycle to a
+        29 s one), but not through a gradient (see TablePolicy)."""
+        pol, c = self.policy, self.cmap
+        values = {}
+        for f in CYCLE_FACTORS:
+            pol.cyc.copy_(torch.full_like(pol.cyc, f).clamp(min=c.cycle_lo, max=c.cycle_hi))
+            values[f] = float(forward_messages(self.engine, pol, self.betas, self.objective).value)
+        best = max(values, key=lambda f: (values[f], f == 1.0))
+        pol.cyc.copy_(torch.full_like(pol.cyc, best).clamp(min=c.cycle_lo, max=c.cycle_hi))
+        self.cycle_search = {"factors": list(values), "values": list(values.values()), "chosen": best}
+
     def epoch(self) -> float:
         t0 = time.perf_counter()
         if self.config.inference == "ep" and self.epoch_index % max(1, self.config.ep_refresh) == 0:
             self.refresh_messages()
+        if self.epoch_index == 0 and self.cmap.cycle_control and isinstance(self.policy, TablePolicy):
+            self.search_cycles()
+            if self.config.inference == "ep":
+                self.refresh_messages()  # the messages of the chosen cycles
         value = ep_value(self.engine, self.policy, self.betas, self.objective)
         if self.params:
             for p in self.params:
@@ -249,7 +281,7 @@ class EPOptimizer:
             w = segment_softmax(cmap.base_div_logit[:, None] + pol.div, cmap.div_seg, cm.n_diverges)
             w_new = relax(w, pol.div.grad, n, cmap.div_seg, cm.n_diverges)
             pol.div.copy_(torch.log(w_new) - cmap.base_div_logit[:, None])
-        if pol.sig.grad is not None and pol.sig.numel():
+        if any(q.grad is not None and q.numel() for q in (pol.sig, pol.off)):
             with torch.enable_grad():
                 self._sig_opt.step()
 
@@ -270,6 +302,7 @@ class EPOptimizer:
             "policy": self.policy.state_dict(),
             "opt": self.opt.state_dict() if self.opt else None,
             "refresh_snapshot": self.refresh_snapshot,
+            "cycle_search": self.cycle_search,
             "rng": {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "python": random.getstate()},
             "config": asdict(self.config),
         }
@@ -281,6 +314,7 @@ class EPOptimizer:
         if self.opt and state["opt"]:
             self.opt.load_state_dict(state["opt"])
         self.refresh_snapshot = state.get("refresh_snapshot")
+        self.cycle_search = state.get("cycle_search")
         self.betas = None
         if self.refresh_snapshot is not None and self.config.inference == "ep":
             current = {k: v.clone() for k, v in self.policy.state_dict().items()}

@@ -23,7 +23,8 @@ POLICY_VERSION = 1
 
 @torch.no_grad()
 def policy_tables(opt, traj=None) -> dict:
-    """Departure curves [n_dep, H], splits [E, n_route_int], greens [P, n_sig_int].
+    """Departure curves [n_dep, H], splits [E, n_route_int], greens [P, n_sig_int],
+    and per signal the learned factor on its green time and offset shift (s).
 
     Closed-loop quantities are read along the expected trajectory (``traj``)."""
     cm, cmap, pol = opt.cm, opt.cmap, opt.policy
@@ -39,11 +40,15 @@ def policy_tables(opt, traj=None) -> dict:
         if k < n_s:
             t = min(k * cmap.signal_interval, cm.H - 1)
             green[:, k] = pol(t, traj.mean[t], traj.departed[t]).green.cpu().numpy()
+    scale, shift = getattr(pol, "_timing", (None, None))
     return {
         "departure_curve": traj.departed[1:].T.cpu().numpy() if traj.departed.numel() else np.zeros((0, cm.H)),
         "planned_curve": cmap._curve.cpu().numpy() if cmap._curve is not None else None,
         "split": split,
         "green": green,
+        # learned cycles and offsets (cycle timing; None: the programs' own)
+        "cycle_scale": None if scale is None else scale.detach().cpu().numpy(),
+        "offset_shift": None if shift is None else shift.detach().cpu().numpy(),
         "route_interval_s": cmap.route_interval * cm.dt,
         "signal_interval_s": cmap.signal_interval * cm.dt,
     }

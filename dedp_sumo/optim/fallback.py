@@ -4,6 +4,7 @@ After ``optimize`` the learned policy is compared, in the model, with the scenar
 own controls, one optimized control kind at a time:
 
 * **signals**: the programs' own green shares (``CompiledModel.phase_default``);
+* **cycles**: the programs' own cycle lengths and offsets;
 * **routes**: the demand's own splits at every diverge (``CompiledModel.split0``);
 * **departures**: the planned schedule (each facility's planned cumulative departures,
   released as SUMO releases them: the backlog leaves as far as people are there).
@@ -47,7 +48,7 @@ from dedp_sumo.inference.kernel import StepControls
 from dedp_sumo.model.schedule import planned_departures
 
 #: control kinds in the order they are considered
-KINDS = ("departures", "routes", "signals")
+KINDS = ("departures", "routes", "signals", "cycles")
 #: seconds of travel per agent a learned control must be predicted to save
 MIN_GAIN_S_PER_AGENT = 1.0
 #: float32 resolution of a value summed over a horizon
@@ -79,7 +80,8 @@ def optimized_kinds(opt) -> tuple[str, ...]:
     model, cm = opt.model, opt.cm
     has = {"departures": bool(model.departures) and bool(model.agents),
            "routes": bool(cm.n_diverges),
-           "signals": bool(len(cm.phase_signal))}
+           "signals": bool(len(cm.phase_signal)),
+           "cycles": opt.cmap.cycle_control}
     return tuple(k for k in KINDS if k in opt.config.controls and has[k])
 
 
@@ -116,6 +118,9 @@ class WithOwnControls:
         self.own = frozenset(own)
         self._curve = planned_curve(opt) if "departures" in self.own and opt.model.departures else None
         self._adaptive = _adaptive_phase_mask(opt)
+        adaptive = set(adaptive_signals(opt.model))
+        self._adaptive_sig = torch.as_tensor([i in adaptive for i in range(len(opt.model.signals))], dtype=torch.bool,
+                                             device=opt.cm.device)
 
     def begin_pass(self) -> None:
         fn = getattr(self.policy, "begin_pass", None)
@@ -131,11 +136,17 @@ class WithOwnControls:
             dep = torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
         if "routes" in self.own:
             split = self.cm.split0
+        scale, shift = ctrl.cycle_scale, ctrl.offset_shift
         if "signals" in self.own:
             green = self.cm.phase_default
         elif self._adaptive is not None:
             green = torch.where(self._adaptive, self.cm.phase_default, green)
-        return StepControls(dep, split, green)
+        if "cycles" in self.own:
+            scale, shift = None, None
+        elif scale is not None:
+            # adaptive programs keep their own cycles (cmap bounds them to 1) and offsets
+            shift = torch.where(self._adaptive_sig, torch.zeros_like(shift), shift)
+        return StepControls(dep, split, green, scale, shift)
 
 
 @torch.no_grad()
@@ -203,7 +214,8 @@ def decide(opt, min_gain_s: float = MIN_GAIN_S_PER_AGENT) -> FallbackDecision:
     """Compare the learned controls with the scenario's own in the model (see the
     module docstring) and say which kinds fall back."""
     kinds = optimized_kinds(opt)
-    adaptive = tuple(opt.model.signals[i].id for i in adaptive_signals(opt.model)) if "signals" in opt.config.controls else ()
+    signal_kinds = {"signals", "cycles"} & set(opt.config.controls)
+    adaptive = tuple(opt.model.signals[i].id for i in adaptive_signals(opt.model)) if signal_kinds else ()
     trajs: dict[tuple[str, ...], Trajectory] = {}
 
     def value(own: tuple[str, ...]) -> float:
@@ -249,6 +261,12 @@ def own_tables(opt, tables: dict, fallen_back) -> dict:
         rows = np.ones(len(g), dtype=bool) if "signals" in fallen_back else mask.cpu().numpy()
         g[rows] = own[rows]
         out["green"] = g
+    adaptive = list(adaptive_signals(opt.model))
+    for key, own_value in (("cycle_scale", 1.0), ("offset_shift", 0.0)):
+        if tables.get(key) is not None and ("cycles" in fallen_back or adaptive):
+            v = np.array(tables[key], dtype=float)
+            v[slice(None) if "cycles" in fallen_back else adaptive] = own_value
+            out[key] = v
     if "routes" in fallen_back and tables.get("split") is not None:
         s = np.asarray(tables["split"])
         out["split"] = np.repeat(cm.split0.cpu().numpy()[:, None], s.shape[1], axis=1)

@@ -27,7 +27,18 @@ from dedp_sumo.model.core import Model
 from dedp_sumo.model.schedule import planned_departures
 
 CONTROLS = ("departures", "routes", "signals")
+#: the optimizer's extra control kind: every signal program's cycle length and offset
+#: (``--controls cycles``, under ``--signal-timing cycle``, where the model sees them)
+CYCLES = "cycles"
 MIN_SHARE = 0.02  # unused alternatives start slightly open so their gradient is alive
+#: bounds of a learned cycle (cycle timing only): every green phase keeps at least
+#: MIN_GREEN_S of its program's own duration scaled (SUMO's usual minDur for actuated
+#: phases), and no cycle grows beyond MAX_CYCLE_S
+MIN_GREEN_S = 5.0
+MAX_CYCLE_S = 180.0
+#: seconds of offset per unit of its parameter: the table's Adam steps are about its
+#: learning rate (1.0) per epoch, a few seconds of offset
+OFFSET_PARAM_S = 5.0
 #: share of a facility's departures spread evenly over the day in the initial curve,
 #: so that every interval's logit has a gradient
 CURVE_FLOOR = 1e-5
@@ -47,10 +58,14 @@ def segment_softmax(logits: torch.Tensor, seg: torch.Tensor, n: int) -> torch.Te
 class ControlMap(nn.Module):
     """Turns unconstrained parameters into rates, splits and green shares."""
 
-    def __init__(self, model: Model, cm: CompiledModel, controls=CONTROLS, route_interval_s=900.0, signal_interval_s=900.0, departure_interval_s=None):
+    def __init__(self, model: Model, cm: CompiledModel, controls=CONTROLS, route_interval_s=900.0, signal_interval_s=900.0,
+                 departure_interval_s=None, cycle_control: bool = False):
         super().__init__()
         self.cm = cm
         self.controls = tuple(controls)
+        #: the signals' cycles and offsets are controls too (they matter under cycle
+        #: timing only: the fluid green share sees neither)
+        self.cycle_control = bool(cycle_control) and CYCLES in self.controls and bool(model.signals)
         H, dt = cm.H, cm.dt
         self.dep_interval = max(1, int(round((departure_interval_s or dt) / dt)))
         self.route_interval = max(1, int(round(route_interval_s / dt)))
@@ -94,6 +109,16 @@ class ControlMap(nn.Module):
         else:
             self.register_buffer("sig_free", torch.zeros(0, dtype=cm.dtype))
             self.register_buffer("base_sig_logit", torch.zeros(0, dtype=cm.dtype))
+        lo, hi = [], []
+        for sp in model.signals:
+            greens = [sp.phases[j].duration_s for j in sp.green_phases]
+            g = sum(greens)
+            # adaptive programs are deployed as they are (optim/fallback.py): their cycles stay
+            fixed = g <= 0 or sp.kind != "static"
+            lo.append(1.0 if fixed else min(1.0, max(MIN_GREEN_S / max(d, 1e-9) for d in greens)))
+            hi.append(1.0 if fixed else max(1.0, (MAX_CYCLE_S - (sp.cycle_s - g)) / g))
+        self.register_buffer("cycle_lo", f(lo))
+        self.register_buffer("cycle_hi", f(hi))
 
     def n_intervals(self, kind: str) -> int:
         iv = {"departures": self.dep_interval, "routes": self.route_interval, "signals": self.signal_interval}[kind]
@@ -112,6 +137,11 @@ class ControlMap(nn.Module):
         present = mean[self.dep_pos]
         due = self._curve_cols[t] - departed
         return torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
+
+    def cycle_timing(self, cyc: torch.Tensor, off: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Per signal: the factor on its green time (within [cycle_lo, cycle_hi]) and
+        the seconds added to its offset."""
+        return torch.minimum(torch.maximum(cyc, self.cycle_lo), self.cycle_hi), OFFSET_PARAM_S * off
 
     def to_controls(self, dep_prob: torch.Tensor, div_logit: torch.Tensor, sig_logit: torch.Tensor) -> StepControls:
         cm = self.cm
@@ -141,6 +171,21 @@ class TablePolicy(nn.Module):
         self.sig = z(cmap.base_sig_logit, cmap.n_intervals("signals"))
         for name, kind in (("dep", "departures"), ("div", "routes"), ("sig", "signals")):
             getattr(self, name).requires_grad_(kind in cmap.controls)
+        # one cycle and offset per signal for the whole horizon: a coordinated plan.  The
+        # offsets follow the gradient; the cycles are searched (EPOptimizer.search_cycles):
+        # a cycle's change shifts every later cycle, so the step greens at the end of a
+        # day oscillate in it, and their pathwise gradient (grid, 5 s steps: +93,000)
+        # says nothing of the value's trend (finite differences over 0.5 s: -40)
+        self.cyc = nn.Parameter(torch.ones_like(cmap.cycle_lo), requires_grad=False)
+        self.off = nn.Parameter(torch.zeros_like(cmap.cycle_lo), requires_grad=cmap.cycle_control)
+        self._timing = (None, None)
+
+    def load_state_dict(self, state_dict, strict: bool = True, assign: bool = False):
+        # policy files from before cycle control have no cycles or offsets: the programs' own
+        state = dict(state_dict)
+        state.setdefault("cyc", torch.ones_like(self.cyc))
+        state.setdefault("off", torch.zeros_like(self.off))
+        return super().load_state_dict(state, strict=strict, assign=assign)
 
     def begin_pass(self) -> None:
         """Map every interval's parameters to splits and green shares once per pass."""
@@ -151,12 +196,13 @@ class TablePolicy(nn.Module):
         # per-interval columns through one unbind each (see ControlMap.set_curve)
         self._split_cols = ctl.split.unbind(1) if ctl.split.dim() == 2 else None
         self._green_cols = ctl.green.unbind(1) if ctl.green.dim() == 2 else None
+        self._timing = c.cycle_timing(self.cyc, self.off) if c.cycle_control else (None, None)
 
     def forward(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> StepControls:
         c = self.cmap
         split = self._split_cols[t // c.route_interval] if self._split_cols is not None else self._split
         green = self._green_cols[t // c.signal_interval] if self._green_cols is not None else self._green
-        return StepControls(c.backlog_fraction(t, mean, departed), split, green)
+        return StepControls(c.backlog_fraction(t, mean, departed), split, green, *self._timing)
 
 
 def mlp(n_in: int, n_out: int, hidden: int = 64, layers: int = 4) -> nn.Sequential:

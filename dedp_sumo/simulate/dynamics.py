@@ -56,17 +56,13 @@ OpenLoop = Callable[[int], StepControls]
 # --------------------------------------------------------------------------- controls
 def batch_controls(ctrl: StepControls) -> StepControls:
     """Controls with a leading batch axis (size 1 when they are shared by all states)."""
-    f = lambda v: v if v.dim() == 2 else v.unsqueeze(0)
-    return StepControls(dep_prob=f(ctrl.dep_prob), split=f(ctrl.split), green=f(ctrl.green))
+    return ctrl.map(lambda v: v if v.dim() == 2 else v.unsqueeze(0))
 
 
 def stack_controls(ctrls: list[StepControls]) -> StepControls:
     """Stack per-state (or per-run) controls into one batched :class:`StepControls`."""
-    return StepControls(
-        dep_prob=torch.stack([c.dep_prob for c in ctrls]),
-        split=torch.stack([c.split for c in ctrls]),
-        green=torch.stack([c.green for c in ctrls]),
-    )
+    fields = ("dep_prob", "split", "green", "cycle_scale", "offset_shift")
+    return StepControls(*(None if getattr(ctrls[0], k) is None else torch.stack([getattr(c, k) for c in ctrls]) for k in fields))
 
 
 def _positional_arity(fn) -> int | None:

@@ -149,7 +149,7 @@ class _Structure:
 
 
 def _as_double(c: StepControls) -> StepControls:
-    return StepControls(dep_prob=c.dep_prob.to(DT), split=c.split.to(DT), green=c.green.to(DT))
+    return c.map(lambda v: v.to(DT))
 
 
 def exact_chain(cm: CompiledModel, engine: Engine, policy, objective: Objective | None = None, *,
@@ -251,7 +251,7 @@ def exact_chain(cm: CompiledModel, engine: Engine, policy, objective: Objective 
             for i in active:
                 per[i] = _as_double(policy(t, X[i].to(cm.dtype), Dp[i].to(cm.dtype)))
             fill = per[active[0]]
-            fill = StepControls(fill.dep_prob.detach(), fill.split.detach(), fill.green.detach())
+            fill = fill.map(torch.Tensor.detach)
             rows_ctrl = stack_controls([per.get(i, fill) for i in range(S)])
         r = event_rates(cm, engine.dep_of_loc, X, engine.timed(rows_ctrl, t))
         if bool(impossible.any()) and float(r.q[:, impossible].abs().max()) > 0:

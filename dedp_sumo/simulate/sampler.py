@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import torch
@@ -182,7 +182,7 @@ class BatchedTablePolicy:
         present = x[:, c.dep_pos]
         due = c._curve[:, t][None, :] - departed
         d = torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
-        return StepControls(dep_prob=d, split=shared.split, green=shared.green)
+        return replace(shared, dep_prob=d)
 
 
 def _controls_for(policy, ol, t, x, departed, batched: bool) -> StepControls:
