@@ -201,9 +201,10 @@ class EPOptimizer:
     def search_cycles(self) -> None:
         """Cut or stretch every program's green time by one common factor: the
         CYCLE_FACTORS (within each signal's bounds) are valued in the model and the best
-        is kept.  Under cycle timing the model sees the red time a cycle's length costs
-        (the bundled grid at 5 s steps: the value rises steadily from a 107 s cycle to a
-        29 s one), but not through a gradient (see TablePolicy)."""
+        is kept.  Under cycle timing the model sees the red time a long cycle costs and
+        the lost time a short one costs (the bundled grid at 5 s steps: the value rises
+        from its 90 s cycle to a 40 s one and falls below 35 s), but not through a
+        gradient (see TablePolicy)."""
         pol, c = self.policy, self.cmap
         values = {}
         for f in CYCLE_FACTORS:

@@ -31,9 +31,9 @@ CONTROLS = ("departures", "routes", "signals")
 #: (``--controls cycles``, under ``--signal-timing cycle``, where the model sees them)
 CYCLES = "cycles"
 MIN_SHARE = 0.02  # unused alternatives start slightly open so their gradient is alive
-#: bounds of a learned cycle (cycle timing only): every green phase keeps at least
-#: MIN_GREEN_S of its program's own duration scaled (SUMO's usual minDur for actuated
-#: phases), and no cycle grows beyond MAX_CYCLE_S
+#: bounds of a learned cycle, which scales all green phases of a program by one factor:
+#: no green below MIN_GREEN_S (SUMO's usual minDur of actuated phases), no cycle above
+#: MAX_CYCLE_S
 MIN_GREEN_S = 5.0
 MAX_CYCLE_S = 180.0
 #: seconds of offset per unit of its parameter: the table's Adam steps are about its
@@ -117,8 +117,9 @@ class ControlMap(nn.Module):
             fixed = g <= 0 or sp.kind != "static"
             lo.append(1.0 if fixed else min(1.0, max(MIN_GREEN_S / max(d, 1e-9) for d in greens)))
             hi.append(1.0 if fixed else max(1.0, (MAX_CYCLE_S - (sp.cycle_s - g)) / g))
-        self.register_buffer("cycle_lo", f(lo))
-        self.register_buffer("cycle_hi", f(hi))
+        # derived from the model, so not saved: policy files from before stay loadable
+        self.register_buffer("cycle_lo", f(lo), persistent=False)
+        self.register_buffer("cycle_hi", f(hi), persistent=False)
 
     def n_intervals(self, kind: str) -> int:
         iv = {"departures": self.dep_interval, "routes": self.route_interval, "signals": self.signal_interval}[kind]
