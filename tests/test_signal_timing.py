@@ -109,11 +109,14 @@ def test_step_green_gradient_and_average():
     mean = torch.stack([timing.green_at(shares, t) for t in range(cm.H)]).mean(0)
     assert torch.allclose(mean, shares, atol=1e-12)
     g, = torch.autograd.grad(total(shares), shares)
-    h = 1e-6
-    for i in (0, 1, 5, 17):
-        e = torch.zeros_like(shares)
+    _assert_matches_finite_differences(total, shares, g, (0, 1, 5, 17))
+
+
+def _assert_matches_finite_differences(total, x, g, coords, h=1e-6):
+    for i in coords:
+        e = torch.zeros_like(x)
         e[i] = h
-        fd = (float(total(shares + e)) - float(total(shares - e))) / (2 * h)
+        fd = (float(total(x + e)) - float(total(x - e))) / (2 * h)
         assert fd == pytest.approx(float(g[i]), rel=1e-5, abs=1e-8)
 
 
@@ -137,12 +140,7 @@ def test_lost_time_and_offset_gradient():
     total = lambda o: sum(w[t] * timing.green_at(shares, t, scale, o).square().sum() for t in range(cm.H))
     g, = torch.autograd.grad(total(shift), shift)
     assert float(g.abs().max()) > 1e-4  # the offsets matter
-    h = 1e-6
-    for i in (0, 3, 9, 15):
-        e = torch.zeros_like(shift)
-        e[i] = h
-        fd = (float(total(shift + e)) - float(total(shift - e))) / (2 * h)
-        assert fd == pytest.approx(float(g[i]), rel=1e-5, abs=1e-8)
+    _assert_matches_finite_differences(total, shift, g, (0, 3, 9, 15))
 
 
 def test_cycles_need_cycle_timing_and_a_table():

@@ -87,24 +87,10 @@ def test_a_known_gain_is_written_and_sumo_confirms_it(tmp_path, sumo_home):
     of green, so west-east queues.  The model sees the capacity bind and predicts a
     large gain from moving green to west-east; the learned program is written and
     SUMO measures a lower delay (measured: 181 s under the own program, 37 s learned)."""
-    from conftest import netconvert_plain
-
     from dedp_sumo.cli import main
     from dedp_sumo.commands.validate import validate
 
-    net = netconvert_plain(tmp_path / "cross.net.xml", """
-        <node id="C" x="0" y="0" type="traffic_light"/>
-        <node id="W" x="-300" y="0"/><node id="E" x="300" y="0"/><node id="N" x="0" y="300"/><node id="S" x="0" y="-300"/>
-        """, "\n".join(f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="1" speed="13.89"/>'
-                       for a, b in ("WC", "CE", "EC", "CW", "NC", "CS", "SC", "CN")), "--no-turnarounds", "true")
-    (tmp_path / "cross.rou.xml").write_text(
-        '<routes>\n'
-        '    <flow id="we" begin="0" end="600" vehsPerHour="1400" from="WC" to="CE" departLane="best" departSpeed="max"/>\n'
-        '    <flow id="ns" begin="0" end="600" vehsPerHour="150" from="NC" to="CS" departLane="best" departSpeed="max"/>\n'
-        '</routes>\n')
-    cfg = tmp_path / "cross.sumocfg"
-    cfg.write_text(f'<configuration><input><net-file value="{net.name}"/><route-files value="cross.rou.xml"/></input>'
-                   f'<time><begin value="0"/><end value="900"/></time></configuration>')
+    cfg = _crossing(tmp_path, we_vph=1400, ns_vph=150, demand_s=600, end_s=900)
     model_file = tmp_path / "cross.json.gz"
     assert main(["import-network", str(cfg), "--step", "10", "-o", str(model_file)]) == 0
     run = tmp_path / "run"
@@ -128,25 +114,10 @@ def test_a_shorter_cycle_is_found_and_sumo_confirms_it(tmp_path):
     ``--signal-timing cycle`` the model sees that red time; the cycle search cuts the
     greens (``--controls cycles``), the learned program is written, and SUMO measures
     less delay."""
-    from conftest import netconvert_plain
-
     from dedp_sumo.cli import main
     from dedp_sumo.commands.validate import validate
 
-    net = netconvert_plain(tmp_path / "cross.net.xml", """
-        <node id="C" x="0" y="0" type="traffic_light"/>
-        <node id="W" x="-300" y="0"/><node id="E" x="300" y="0"/><node id="N" x="0" y="300"/><node id="S" x="0" y="-300"/>
-        """, "\n".join(f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="1" speed="13.89"/>'
-                       for a, b in ("WC", "CE", "EC", "CW", "NC", "CS", "SC", "CN")),
-        "--no-turnarounds", "true", "--tls.cycle.time", "150")
-    (tmp_path / "cross.rou.xml").write_text(
-        '<routes>\n'
-        '    <flow id="we" begin="0" end="900" vehsPerHour="400" from="WC" to="CE" departLane="best" departSpeed="max"/>\n'
-        '    <flow id="ns" begin="0" end="900" vehsPerHour="400" from="NC" to="CS" departLane="best" departSpeed="max"/>\n'
-        '</routes>\n')
-    cfg = tmp_path / "cross.sumocfg"
-    cfg.write_text(f'<configuration><input><net-file value="{net.name}"/><route-files value="cross.rou.xml"/></input>'
-                   f'<time><begin value="0"/><end value="1200"/></time></configuration>')
+    cfg = _crossing(tmp_path, we_vph=400, ns_vph=400, demand_s=900, end_s=1200, cycle_s=150)
     model_file = tmp_path / "cross.json.gz"
     assert main(["import-network", str(cfg), "--step", "5", "-o", str(model_file)]) == 0
     run = tmp_path / "run"
@@ -161,3 +132,24 @@ def test_a_shorter_cycle_is_found_and_sumo_confirms_it(tmp_path):
     orig, dedp = rep["policies"]["original"], rep["policies"]["dedp"]
     assert rep["failed"] == [] and orig["runs_ok"] == dedp["runs_ok"] == SEEDS
     assert dedp["interval95"]["delay_s"][1] < orig["interval95"]["delay_s"][0]
+
+
+def _crossing(tmp_path, *, we_vph: float, ns_vph: float, demand_s: float, end_s: float, cycle_s: float = 90.0):
+    """One signalised crossing of single-lane roads (netconvert's program for a
+    ``cycle_s`` cycle), with west-east and north-south flows; returns its .sumocfg."""
+    from conftest import netconvert_plain
+
+    net = netconvert_plain(tmp_path / "cross.net.xml", """
+        <node id="C" x="0" y="0" type="traffic_light"/>
+        <node id="W" x="-300" y="0"/><node id="E" x="300" y="0"/><node id="N" x="0" y="300"/><node id="S" x="0" y="-300"/>
+        """, "\n".join(f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="1" speed="13.89"/>'
+                       for a, b in ("WC", "CE", "EC", "CW", "NC", "CS", "SC", "CN")),
+        "--no-turnarounds", "true", "--tls.cycle.time", f"{cycle_s:g}")
+    flow = '    <flow id="{}" begin="0" end="{:g}" vehsPerHour="{:g}" from="{}" to="{}" departLane="best" departSpeed="max"/>\n'
+    (tmp_path / "cross.rou.xml").write_text(
+        "<routes>\n" + flow.format("we", demand_s, we_vph, "WC", "CE") + flow.format("ns", demand_s, ns_vph, "NC", "CS")
+        + "</routes>\n")
+    cfg = tmp_path / "cross.sumocfg"
+    cfg.write_text(f'<configuration><input><net-file value="{net.name}"/><route-files value="cross.rou.xml"/></input>'
+                   f'<time><begin value="0"/><end value="{end_s:g}"/></time></configuration>')
+    return cfg
