@@ -171,3 +171,21 @@ def test_compiled_step_core_equals_eager_and_one_graph_serves_every_pass():
     assert float((g0 - g1).norm()) <= 1e-3 * float(g0.norm()) + 1e-6
     # step core + backward step: two graphs whatever the pass (grad or not, MF or EP)
     assert comp[5] == 2, comp[5]
+
+
+def test_compile_decision_counts_the_support_buckets(monkeypatch):
+    """Compiling costs per support bucket, so a short horizon over many buckets runs
+    eagerly (the city cut of test_signals_validate at 6 s steps: 5.5e6 entry-steps in
+    13 buckets, 7 epochs in 47 s eagerly against 387 s compiled), while the same work
+    in two buckets (SynthTown's kind) is compiled."""
+    from types import SimpleNamespace
+
+    from dedp_sumo.inference.ep import _want_compile
+
+    monkeypatch.delenv("DEDP_COMPILE", raising=False)
+    cm = lambda entries, H, n: SimpleNamespace(kernel_entries=entries, H=H, buckets=[None] * n)
+    assert not _want_compile(cm(110_499, 50, 13), None)
+    assert _want_compile(cm(110_499, 50, 2), None)
+    assert _want_compile(cm(59_951, 1440, 2), None) and _want_compile(cm(239_504, 720, 6), None)
+    assert not _want_compile(cm(1000, 1440, 2), None)  # unit-test size
+    assert _want_compile(cm(1000, 10, 1), True) and not _want_compile(cm(10**6, 1440, 2), False)

@@ -137,17 +137,22 @@ def _want_compile(cm: CompiledModel, compile: bool | None) -> bool:
     env = os.environ.get("DEDP_COMPILE")
     if env is not None:
         return env not in ("0", "false", "no")
-    # an eager step costs ~1.3 us per kernel entry (fwd + bwd, measured on the
-    # Berlin-size sweep's 1/8 and 1/4 networks: 18 s and 51 s per 1,440-step epoch),
-    # the compiled one ~0.05 us, and compiling ~40-90 s once: above ~5e6 entry-steps
-    # (an eager epoch of ~7 s) an optimisation run gains within a few epochs.  The
-    # unit-test models stay below 1e6 and run eagerly
+    # an eager step costs ~0.3-1.3 us per kernel entry (fwd + bwd; the Berlin-size
+    # sweep's 1/8 and 1/4 networks: 18 s and 51 s per 1,440-step epoch), the compiled one
+    # ~0.05 us, and compiling costs ~10-30 s per support bucket once (inductor's code
+    # for every bucket's kernels: SynthTown's 3 ~30 s, Berlin-size's 8 ~90 s, a 13-bucket
+    # city cut 380 s on a slow day).  So a run gains from compiling once its eager work
+    # outweighs that: above ~1e6 entry-steps per bucket (the city cut at 6 s steps, 50
+    # steps, 5.5e6 entry-steps in 13 buckets: 7 epochs in 47 s eagerly, 387 s compiled),
+    # and at least 5e6 in all.  The unit-test models stay below and run eagerly
     work = cm.kernel_entries * cm.H
-    return work > COMPILE_WORK
+    return work > max(COMPILE_WORK, COMPILE_WORK_PER_BUCKET * len(cm.buckets))
 
 
-#: kernel entries x steps above which the step core is compiled (see _want_compile)
+#: kernel entries x steps above which the step core is compiled, in all and per
+#: support bucket (see _want_compile)
 COMPILE_WORK = float(os.environ.get("DEDP_COMPILE_WORK", 5e6))
+COMPILE_WORK_PER_BUCKET = 1e6
 
 
 class Engine:
