@@ -15,9 +15,11 @@ The same holds for a program's cycle and offset, which the optimizer may learn u
 cycle timing (:class:`~dedp_sumo.inference.kernel.StepControls` ``cycle_scale`` and
 ``offset_shift``): every green phase's time is multiplied by the signal's scale, the
 yellow and all-red phases keep theirs, and the offset moves by the shift.  On the
-bundled grid at 5 s steps the model's value rises as netgenerate's programs are cut
-from 90 to 60, 40 and 29 s cycles, and SUMO's delay falls from 105 s to 87, 91 and 84 s
-(1 seed); the model puts 29 s at 18 s less delay per vehicle than 90 s, SUMO at 21 s.
+bundled grid at 5 s steps (with the start-up lost time below) the model's value rises
+as netgenerate's 90 s programs are cut to 56 and 40 s cycles and falls again below
+35 s; SUMO's delay falls from 105 s to 87-91 s at 40-60 s and 84 s at 29 s (1 seed).
+The model sees the direction and underrates the size: 4.5 s less delay per vehicle at
+40 s, where SUMO measured 14 s.
 """
 from __future__ import annotations
 
