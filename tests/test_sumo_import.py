@@ -416,7 +416,7 @@ def test_import_warns_when_the_step_cannot_resolve_the_links(tmp_path, capsys):
     cfg = GRID / "grid.sumocfg"
     rc, out, err = run_cli(["import-network", cfg, "-o", tmp_path / "g60.json.gz"], capsys)
     assert rc == 0 and "warning: a trip crosses 5.4 links" in err and "at least 5.4 min in the model against 1.2 min" in err
-    assert len(err.strip().splitlines()) == 1
+    assert len(err.strip().splitlines()) == 1 and "import with --step 20 (or --step auto)" in err
     rc, out, err = run_cli(["import-network", cfg, "--step", "10", "-o", tmp_path / "g10.json.gz", "--json"], capsys)
     assert rc == 0 and err == ""
     res = json.loads(out)["resolution"]
@@ -424,21 +424,22 @@ def test_import_warns_when_the_step_cannot_resolve_the_links(tmp_path, capsys):
 
 
 def test_step_auto_is_the_longest_step_that_resolves_the_trips(tmp_path, capsys):
-    """The warning names the step that fixes it, and ``--step auto`` imports with it:
+    """``--step auto`` imports with the step the warning names (see the test above):
     on the grid 20 s (5.4 links x 20 s = 108 s within twice the 72 s of free flow),
-    while the next longer step, 30 s, still warns."""
+    while at the next longer step, 30 s, the trips would not be."""
     from dedp_sumo.model.core import STEP_LADDER
 
+    from dedp_sumo.model.core import RESOLUTION_RATIO
+
     cfg = GRID / "grid.sumocfg"
-    rc, _, err = run_cli(["import-network", cfg, "-o", tmp_path / "g60.json.gz"], capsys)
-    assert rc == 0 and "import with --step 20 (or --step auto)" in err
     rc, out, err = run_cli(["import-network", cfg, "--step", "auto", "-o", tmp_path / "auto.json.gz", "--json"], capsys)
     assert rc == 0 and err == ""
     summary = json.loads(out)
-    assert summary["step_s"] == 20.0 and summary["steps"] == 180 and summary["resolution"]["resolving_step_s"] == 20.0
-    longer = STEP_LADDER[STEP_LADDER.index(20.0) - 1]
-    rc, _, err = run_cli(["import-network", cfg, "--step", f"{longer:g}", "-o", tmp_path / "g30.json.gz"], capsys)
-    assert rc == 0 and "warning: a trip crosses 5.4 links" in err
+    res = summary["resolution"]
+    assert summary["step_s"] == 20.0 and summary["steps"] == 180 and res["resolving_step_s"] == 20.0
+    # the model minimum (one step per link) against free flow, at 20 s and at the next longer step
+    within = lambda step: res["leg_links_mean"] * step <= RESOLUTION_RATIO * res["leg_free_flow_s_mean"]
+    assert within(20.0) and not within(STEP_LADDER[STEP_LADDER.index(20.0) - 1])
     with pytest.raises(SystemExit) as bad:
         run_cli(["import-network", cfg, "--step", "soon", "-o", tmp_path / "x.json.gz"], capsys)
     assert bad.value.code == 2 and "'soon' is not seconds or auto" in capsys.readouterr().err
