@@ -4,12 +4,15 @@ The share of each step a phase is green must be what SUMO runs: a static program
 whose first phase starts at its offset, green phases lasting share x cycle, yellow
 kept.  The oracle is SUMO itself: its tls-state output over 450 s of one grid
 junction with an offset and unequal greens.  And the EP value stays differentiable in
-the shares (autograd against finite differences).
+the shares (autograd against finite differences).  The start-up lost time is SUMO's
+too: the queue discharge per green that ``tools/calibrate_lost_time.py`` measures.
 """
 from __future__ import annotations
 
 import dataclasses
+import json
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -19,7 +22,7 @@ from conftest import REPO, sumo_binary
 from dedp_sumo.importers.safexml import iter_elements
 from dedp_sumo.importers.sumo import import_sumo
 from dedp_sumo.inference.compiled import compile_model
-from dedp_sumo.inference.signal_timing import SignalTiming
+from dedp_sumo.inference.signal_timing import STARTUP_LOST_S, SignalTiming
 from dedp_sumo.model.core import TimeGrid
 
 PROGRAM = """<additional>
@@ -128,10 +131,10 @@ def test_lost_time_and_offset_gradient():
     model = dataclasses.replace(model, time=TimeGrid(3.0, 10.0, 90))
     cm = compile_model(model, dtype=torch.float64)
     timing = SignalTiming(model, cm)
-    assert timing.lost_s == 2.0
+    assert timing.lost_s == STARTUP_LOST_S
     shares = cm.phase_default.clone()
     mean = torch.stack([timing.green_at(shares, t) for t in range(cm.H)]).mean(0)
-    assert torch.allclose(mean, shares - 2.0 / 90.0, atol=1e-12)
+    assert torch.allclose(mean, shares - STARTUP_LOST_S / 90.0, atol=1e-12)
     n = len(model.signals)
     scale = torch.full((n,), 0.5, dtype=torch.float64)  # 48 s cycles: steps cut the greens anywhere
     # offsets that put no switch on a step boundary, where the step green has a kink
@@ -151,4 +154,38 @@ def test_cycles_need_cycle_timing_and_a_table():
         OptimizeConfig(controls=("cycles",)).validate()
     with pytest.raises(ConfigError, match="use --policy table"):
         OptimizeConfig(controls=("signals", "cycles"), signal_timing="cycle", policy="nn").validate()
+    with pytest.raises(ConfigError, match="--lost-time -1: give a non-negative"):
+        OptimizeConfig(controls=("cycles",), signal_timing="cycle", lost_time_s=-1.0).validate()
     OptimizeConfig(controls=("signals", "cycles"), signal_timing="cycle").validate()
+
+
+def test_the_cycle_kept_is_the_least_change_among_equal_values():
+    from dedp_sumo.optim.driver import choose_cycle_factor
+
+    # the grid's search at 5 s steps (values in utils, margin 12)
+    grid = {0.1: -8779.3, 0.15: -8723.1, 0.2: -8725.8, 0.27: -8726.9, 0.35: -8742.5, 1.0: -8848.4, 2.0: -9186.1}
+    assert choose_cycle_factor(grid, 12.0) == 0.27
+    assert choose_cycle_factor(grid, 0.0) == 0.15
+    assert choose_cycle_factor(grid, 500.0) == 1.0
+    # nearness is a ratio: x1.6 is nearer the own cycle than x0.6, and of equal ones the higher value wins
+    assert choose_cycle_factor({0.6: 10.0, 1.6: 9.5, 0.8: 0.0}, 1.0) == 1.6
+    assert choose_cycle_factor({0.5: 9.0, 2.0: 10.0}, 2.0) == 2.0
+
+
+@pytest.mark.sumo
+def test_a_green_discharges_in_the_model_what_it_discharges_in_sumo(tmp_path):
+    """One junction as the grid's (2 lanes, 13.89 m/s, 3 s yellow) with queues at every
+    green: per 10 s and 42 s green, SUMO's vehicles across the stop line against the
+    model's capacity x effective green.  The lost time fitted to SUMO's discharge is
+    STARTUP_LOST_S within 0.3 s, and the model discharges 95-102% of what SUMO does (its
+    1,800 veh/h per lane against SUMO's ~1,870).  2 s, the Highway Capacity Manual's
+    figure, gave 88% at 10 s greens."""
+    out = tmp_path / "lost.json"
+    subprocess.run([sys.executable, str(REPO / "tools" / "calibrate_lost_time.py"), "--greens", "10,42", "--seeds", "1",
+                    "--sim-s", "900", "--out", str(out)], check=True, capture_output=True, timeout=300)
+    doc = json.loads(out.read_text())
+    assert doc["model_lost_s"] == STARTUP_LOST_S
+    assert abs(doc["sumo_lost_s"] - STARTUP_LOST_S) < 0.3, doc
+    assert 1750 < doc["sumo_saturation_vph_per_lane"] < 2000, doc
+    for p in doc["per_green"]:
+        assert 0.95 < p["model_over_sumo"] < 1.02, p

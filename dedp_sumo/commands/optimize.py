@@ -72,9 +72,10 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
     if resume:
         state = _load_checkpoint(run_dir)
         # checkpoints from before --reward optimized the linear reward
-        saved = OptimizeConfig(**{"reward": "linear", **{k: tuple(v) if k == "controls" else v for k, v in state["config"].items()}})
+        # checkpoints from before --lost-time counted 2 s
+        saved = OptimizeConfig(**{"reward": "linear", "lost_time_s": 2.0, **{k: tuple(v) if k == "controls" else v for k, v in state["config"].items()}})
         for k in ("controls", "policy", "method", "inference", "objective", "seed", "route_interval_s", "signal_interval_s",
-                  "signal_timing"):
+                  "signal_timing", "lost_time_s"):
             if getattr(saved, k) != getattr(config, k):
                 raise ConfigError(f"--resume: {k} was {getattr(saved, k)!r} in {run_dir / CHECKPOINT}, now {getattr(config, k)!r}; use the same options")
         if config.reward is not None and config.reward != saved.reward:
@@ -265,8 +266,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--signal-interval", type=float, default=900.0, help="seconds per signal control interval")
     p.add_argument("--signal-timing", choices=SIGNAL_TIMINGS, default=OptimizeConfig.signal_timing,
                    help="share: each step sees a phase's green share of the cycle (fluid average); cycle: the part of "
-                        "each step the phase is green as the program runs (red time, offsets, 2 s start-up lost time; for "
+                        "each step the phase is green as the program runs (red time, offsets, start-up lost time; for "
                         "steps shorter than the cycle)")
+    p.add_argument("--lost-time", type=float, default=OptimizeConfig.lost_time_s, metavar="SECONDS",
+                   help="under --signal-timing cycle: seconds at the start of every green that discharge no queue "
+                        f"(default {OptimizeConfig.lost_time_s:g}, measured in SUMO: tools/calibrate_lost_time.py)")
     p.add_argument("--fallback-margin", type=float, default=MIN_GAIN_S_PER_AGENT, metavar="SECONDS",
                    help="write the scenario's own controls of a kind unless the model predicts the learned ones save "
                         f"more than this much travel per agent (default {MIN_GAIN_S_PER_AGENT:g} s)")
@@ -283,6 +287,7 @@ def _run(args) -> int:
         max_epochs=args.max_epochs, seed=args.seed, device=args.device, method=args.method, lr=args.lr,
         inference=args.inference, objective=args.objective, gamma=args.gamma, reward=args.reward, route_interval_s=args.route_interval,
         signal_interval_s=args.signal_interval, signal_timing=args.signal_timing,
+        lost_time_s=args.lost_time,
     )
     if args.fallback_margin < 0:
         raise ConfigError(f"--fallback-margin {args.fallback_margin:g}: give a non-negative number of seconds")

@@ -16,10 +16,10 @@ cycle timing (:class:`~dedp_sumo.inference.kernel.StepControls` ``cycle_scale`` 
 ``offset_shift``): every green phase's time is multiplied by the signal's scale, the
 yellow and all-red phases keep theirs, and the offset moves by the shift.  On the
 bundled grid at 5 s steps (with the start-up lost time below) the model's value rises
-as netgenerate's 90 s programs are cut to 56 and 40 s cycles and falls again below
-35 s; SUMO's delay falls from 105 s to 87-91 s at 40-60 s and 84 s at 29 s (1 seed).
-The model sees the direction and underrates the size: 4.5 s less delay per vehicle at
-40 s, where SUMO measured 14 s.
+as netgenerate's 90 s programs are cut to shorter cycles, down to 19-29 s, where it is
+flat within 0.04%, and falls at 14 s.  SUMO's delay (1 seed, the programs' offsets)
+falls from 105 s to 87-91 s at 40-60 s and 84 s at 29 s, and rises again to 88 s at
+19 s: the model does not see what SUMO loses at the shortest cycles.
 """
 from __future__ import annotations
 
@@ -30,12 +30,16 @@ from dedp_sumo.inference.compiled import CompiledModel
 from dedp_sumo.model.core import Model
 
 
-#: seconds at the start of every green that a queue does not discharge (the start-up
-#: lost time of the Highway Capacity Manual; SUMO's vehicles accelerate from a stop
-#: too).  Without it the model's best cycle on the bundled grid was the shortest one
-#: allowed (19 s: 88 s of delay in SUMO, against 84 s at 29 s and 79 s at 22 s with
-#: offsets)
-STARTUP_LOST_S = 2.0
+#: seconds at the start of every green that a queue does not discharge, measured in
+#: SUMO (``tools/calibrate_lost_time.py``, ``benchmarks/lost_time.json``): one junction
+#: as the grid's, queues at every green, greens of 8-42 s (3 seeds) discharge
+#: ``N = s (G - 1.15 s)`` with s = 1,873 veh/h per lane (the yellow counted as red; the
+#: vehicles SUMO lets through on yellow make up part of the start-up loss).  The Highway
+#: Capacity Manual's 2 s made the model discharge 86% of SUMO's vehicles per 8 s green
+#: and 94% per 42 s; with 1.1 s it is 95-99% over 8-42 s (the rest: the importer's 1,800
+#: veh/h per lane).  Without any lost time the model's best cycle on the grid was the shortest
+#: one allowed
+STARTUP_LOST_S = 1.1
 
 
 class SignalTiming:

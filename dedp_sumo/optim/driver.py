@@ -30,7 +30,7 @@ import torch
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.inference.compiled import CompiledModel, compile_model
 from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, Trajectory, backward_messages, ep_value, forward_messages
-from dedp_sumo.inference.signal_timing import SignalTiming
+from dedp_sumo.inference.signal_timing import STARTUP_LOST_S, SignalTiming
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.reward import activity_terms
 from dedp_sumo.optim.policies import CONTROLS, CYCLES, ControlMap, NNPolicy, TablePolicy
@@ -71,6 +71,9 @@ class OptimizeConfig:
     #: "cycle": the share of each step its phase is green as the program runs
     #: (inference/signal_timing.py)
     signal_timing: str = "share"
+    #: seconds at the start of every green that discharge no queue, under cycle timing
+    #: (inference/signal_timing.py: measured in SUMO)
+    lost_time_s: float = STARTUP_LOST_S
     departure_interval_s: float | None = None
     #: converged: the value gained less than ``converge_tol`` (relative) over the last
     #: ``converge_window`` epochs.  Five epochs at 5e-4 is the same gain per epoch as
@@ -99,6 +102,8 @@ class OptimizeConfig:
             raise ConfigError(f"--inference {self.inference}: choose ep or meanfield")
         if self.signal_timing not in SIGNAL_TIMINGS:
             raise ConfigError(f"--signal-timing {self.signal_timing}: choose {' or '.join(SIGNAL_TIMINGS)}")
+        if not (math.isfinite(self.lost_time_s) and self.lost_time_s >= 0):
+            raise ConfigError(f"--lost-time {self.lost_time_s:g}: give a non-negative number of seconds")
         if self.reward is not None and self.reward not in REWARDS:
             raise ConfigError(f"--reward {self.reward}: choose {' or '.join(REWARDS)}")
         if self.reward == "durations" and self.objective != "finite":
@@ -142,6 +147,19 @@ def seed_everything(seed: int) -> None:
 CYCLE_FACTORS = (0.1, 0.15, 0.2, 0.27, 0.35, 0.45, 0.6, 0.8, 1.0, 1.25, 1.6, 2.0)
 
 
+def choose_cycle_factor(values: dict[float, float], tie: float) -> float:
+    """The factor nearest 1 (the programs' own cycles) among those valued within
+    ``tie`` of the best.  Gains under the fallback's margin are what SUMO's seeds cannot
+    tell apart either (optim/fallback.py), so among them the least change from the
+    engineered program is kept.  The bundled grid at 5 s steps: 19, 23 and 29 s cycles
+    within 0.5 s per vehicle of each other in the model; with their offsets learned,
+    SUMO measured 84.2 s of delay at 19 s (the best in the model) and 76.2 s at 29 s
+    (5 seeds)."""
+    top = max(values.values())
+    close = [f for f, v in values.items() if v >= top - tie]
+    return min(close, key=lambda f: (abs(math.log(f)), -values[f]))
+
+
 class EPOptimizer:
     """State of one optimisation run; ``epoch()`` does one evaluate+improve step."""
 
@@ -151,7 +169,7 @@ class EPOptimizer:
         seed_everything(config.seed)
         self.cm: CompiledModel = compile_model(model, device=config.device)
         pos = torch.as_tensor([int(self.cm.position[d.facility]) for d in model.departures], dtype=torch.long, device=self.cm.device)
-        timing = SignalTiming(model, self.cm) if config.signal_timing == "cycle" and model.signals else None
+        timing = SignalTiming(model, self.cm, config.lost_time_s) if config.signal_timing == "cycle" and model.signals else None
         self.engine = Engine(self.cm, pos, timing=timing)
         self.cmap = ControlMap(model, self.cm, config.controls, config.route_interval_s, config.signal_interval_s, config.departure_interval_s,
                                cycle_control=timing is not None)
@@ -200,19 +218,25 @@ class EPOptimizer:
     @torch.no_grad()
     def search_cycles(self) -> None:
         """Cut or stretch every program's green time by one common factor: the
-        CYCLE_FACTORS (within each signal's bounds) are valued in the model and the best
-        is kept.  Under cycle timing the model sees the red time a long cycle costs and
+        CYCLE_FACTORS (within each signal's bounds) are valued in the model, and of those
+        within the fallback margin of the best the one nearest 1 (the programs' own) is
+        kept.  Under cycle timing the model sees the red time a long cycle costs and
         the lost time a short one costs (the bundled grid at 5 s steps: the value rises
-        from its 90 s cycle to a 40 s one and falls below 35 s), but not through a
-        gradient (see TablePolicy)."""
+        from its 90 s cycle to 19-29 s, is flat within 0.04% there, and falls at 14 s),
+        but not through a gradient (see TablePolicy)."""
         pol, c = self.policy, self.cmap
         values = {}
         for f in CYCLE_FACTORS:
             pol.cyc.copy_(torch.full_like(pol.cyc, f).clamp(min=c.cycle_lo, max=c.cycle_hi))
             values[f] = float(forward_messages(self.engine, pol, self.betas, self.objective).value)
+        from dedp_sumo.optim.fallback import margin
+
         best = max(values, key=lambda f: (values[f], f == 1.0))
-        pol.cyc.copy_(torch.full_like(pol.cyc, best).clamp(min=c.cycle_lo, max=c.cycle_hi))
-        self.cycle_search = {"factors": list(values), "values": list(values.values()), "chosen": best}
+        tie = margin(self, reference=values[best])
+        chosen = choose_cycle_factor(values, tie)
+        pol.cyc.copy_(torch.full_like(pol.cyc, chosen).clamp(min=c.cycle_lo, max=c.cycle_hi))
+        self.cycle_search = {"factors": list(values), "values": list(values.values()), "best": best, "margin": tie,
+                             "chosen": chosen}
 
     def epoch(self) -> float:
         t0 = time.perf_counter()
