@@ -17,9 +17,10 @@ cycle timing (:class:`~dedp_sumo.inference.kernel.StepControls` ``cycle_scale`` 
 yellow and all-red phases keep theirs, and the offset moves by the shift.  On the
 bundled grid at 5 s steps (with the start-up lost time below) the model's value rises
 as netgenerate's 90 s programs are cut to shorter cycles, down to 19-29 s, where it is
-flat within 0.04%, and falls at 14 s.  SUMO's delay (1 seed, the programs' offsets)
-falls from 105 s to 87-91 s at 40-60 s and 84 s at 29 s, and rises again to 88 s at
-19 s: the model does not see what SUMO loses at the shortest cycles.
+flat within 0.04%, and falls at 14 s.  SUMO's delay (5 seeds, offsets learned) is
+101.1 s under the programs, 85.4 s at 44 s cycles, 76.2 s at 29 s and 84.2 s at 19 s:
+the model does not see what SUMO loses at the shortest cycles (the cycle search keeps
+the least change among cycles the model values alike, optim/driver.py).
 """
 from __future__ import annotations
 
