@@ -141,7 +141,8 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     signal_kinds = [k for k in ("signals", CYCLES) if k in opt.config.controls]
     adaptive = set(adaptive_signals(model)) if decision is not None and signal_kinds else set()
     changed = bool(fallen) or bool(adaptive)
-    traj = decision.trajectory if changed else opt.evaluate()
+    # the decision evaluated what the outputs hold already (the learned policy where nothing changed)
+    traj = decision.trajectory if decision is not None else opt.evaluate()
     tables = policy_tables(opt, traj)
     if changed:
         tables = own_tables(opt, tables, fallen)
