@@ -106,7 +106,11 @@ def test_bad_options_are_reported(tmp_path, capsys):
     assert main(["optimize", str(f), "--controls", "lanes", "-o", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("ConfigError:")
+    assert main(["optimize", str(f), "--controls", "cycles", "--signal-timing", "cycle", "--lost-time", "-1",
+                 "-o", str(tmp_path / "r")]) == 2
+    assert capsys.readouterr().err.strip() == "ConfigError: --lost-time -1: give a non-negative number of seconds"
     assert main(["optimize", str(tmp_path / "missing.json"), "-o", str(tmp_path / "r")]) == 2
+    assert not (tmp_path / "r").exists()  # no half-made RUN_DIR
 
 
 @pytest.mark.parametrize("reward", ["linear", "durations"])

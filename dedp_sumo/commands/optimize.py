@@ -83,8 +83,8 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
         config = replace(saved, epochs=config.epochs, max_epochs=config.max_epochs, device=config.device)
     elif (run_dir / CHECKPOINT).exists():
         raise ConfigError(f"{run_dir}: holds a run already; pass --resume to continue it or choose another -o")
+    opt = EPOptimizer(model, config)  # checks the options before RUN_DIR exists: a bad one leaves nothing
     run_dir.mkdir(parents=True, exist_ok=True)
-    opt = EPOptimizer(model, config)
     if resume:
         opt.load_state_dict(state)
 
