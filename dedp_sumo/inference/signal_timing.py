@@ -21,10 +21,11 @@ flat within 0.04%, and falls at 14 s.  SUMO's delay (5 seeds, offsets learned) i
 101.1 s under the programs, 85.4 s at 44 s cycles, 76.2 s at 29 s and 84.2 s at 19 s:
 the model does not price what SUMO loses at the shortest cycles.  That loss is not
 waiting (34.6 s per vehicle at 19 s against 36.7 s at 29 s) but the time lost beyond
-it, 49.3 s against 39.2 s: the stops and starts a short cycle causes (braking and
-accelerating from 13.89 m/s costs about v/2b + v/2a = 4 s per stop), which the model's
-queues do not count.  So the cycle search keeps the least change among cycles the
-model values alike (optim/driver.py).
+it, 49.3 s against 39.2 s: the stops and starts a short cycle causes.  SUMO's tripinfo
+counts 6.4 stops per vehicle at 19 s, 4.8 at 29 s and 3.8 under the programs, each
+costing about 8 s beyond the waiting (braking from and accelerating back to 13.89 m/s
+alone is v/2b + v/2a = 4 s), which the model's queues do not count.  So the cycle
+search keeps the least change among cycles the model values alike (optim/driver.py).
 """
 from __future__ import annotations
 
