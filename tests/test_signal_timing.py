@@ -189,3 +189,22 @@ def test_a_green_discharges_in_the_model_what_it_discharges_in_sumo(tmp_path):
     assert 1750 < doc["sumo_saturation_vph_per_lane"] < 2000, doc
     for p in doc["per_green"]:
         assert 0.95 < p["model_over_sumo"] < 1.02, p
+
+
+@pytest.mark.sumo
+def test_the_lost_time_is_measured_for_other_roads(tmp_path):
+    """``--lanes``/``--speed`` build the junction netgenerate would, with its own
+    program (a 5 s yellow at 19.44 m/s); one lane at that speed discharges faster per
+    lane and loses more at the start (2.2 s at 2,083 veh/h on this machine), and a
+    slow-accelerating truck loses far more (4.7 s)."""
+    tool = [sys.executable, str(REPO / "tools" / "calibrate_lost_time.py"), "--greens", "10,42", "--seeds", "1", "--sim-s", "900"]
+    out = tmp_path / "fast.json"
+    subprocess.run([*tool, "--lanes", "1", "--speed", "19.44", "--out", str(out)], check=True, capture_output=True, timeout=300)
+    fast = json.loads(out.read_text())
+    assert "1 lanes, 19.44 m/s" in fast["junction"] and "yellow 5 s" in fast["junction"]
+    assert 1.7 < fast["sumo_lost_s"] < 3.0 and 1950 < fast["sumo_saturation_vph_per_lane"] < 2250, fast
+    out = tmp_path / "truck.json"
+    subprocess.run([*tool, "--vtype", 'accel="1.0" decel="4.0" length="12" minGap="2.5" tau="1.0"', "--out", str(out)],
+                   check=True, capture_output=True, timeout=300)
+    truck = json.loads(out.read_text())
+    assert truck["sumo_lost_s"] > 3.5 and truck["sumo_saturation_vph_per_lane"] < 1500, truck
