@@ -219,3 +219,22 @@ def test_steady_slow_progress_is_not_convergence():
     assert not at(em)
     # a flat history (nothing to gain) and a falling one stop
     assert at([100.0] * 11) and at([100.0 - i for i in range(11)])
+
+
+def test_new_messages_are_no_convergence():
+    """A message refresh changes the objective: SynthTown's value fell from 6619.11 to
+    6612.59 when epoch 10 refreshed, which compared with epoch 5's 6612.58 looked like
+    convergence.  Each epoch's gain is valued under one set of messages instead."""
+    m = parallel_routes_model(n_agents=50, steps=10)
+    opt = EPOptimizer(m, OptimizeConfig())
+    vals = [6378.10, 6525.00, 6575.73, 6596.99, 6607.12, 6612.58, 6615.68, 6617.49, 6618.55, 6619.11, 6612.59]
+    hist = [{"epoch": i, "value": v} for i, v in enumerate(vals)]
+    opt.history = [*hist[:-1], {**hist[-1], "value_before_refresh": 6619.40}]
+    assert opt.gains()[-1] == pytest.approx(6619.40 - 6619.11)
+    assert not opt.converged()
+    opt.history = hist  # without the value under the old messages: the spurious stop
+    assert opt.converged()
+    # once the gains under the new messages level off, it stops
+    opt.history = [*opt.history[:-1], {**hist[-1], "value_before_refresh": 6619.40}] + [
+        {"epoch": 11 + i, "value": 6612.59 + 0.2 * (i + 1)} for i in range(4)]
+    assert opt.converged()

@@ -178,6 +178,7 @@ class Engine:
         # two compiled graphs: the step core (every forward pass, see core()) and the
         # backward step of eq. 3
         self._compiled = _want_compile(cm, compile)
+        self._in_settings = False
         self._unit_betas = None
         self._fns = {"core": self._core_eager, "back": self._back_eager}
         if self._compiled:
@@ -206,10 +207,26 @@ class Engine:
         flows, leave = event_flows(self.cm, list(alphas), StepControls(dep_prob, split, green), self.dep_of_loc, self.index)
         return tuple(propagate_transposed(self.cm, list(alphas), flows, leave, list(beta_next)))
 
+    @contextlib.contextmanager
+    def settings(self):
+        """The compiler settings of this engine's graphs (:func:`_recompute_in_graph`),
+        entered once around a whole pass: patching them costs ~90 us, as much as a
+        twelfth of a SynthTown step, and they only matter when a graph compiles
+        (the forward at its first call, the backward at its first ``backward()``)."""
+        if not self._compiled or self._in_settings:
+            yield
+            return
+        self._in_settings = True
+        try:
+            with _recompute_in_graph():
+                yield
+        finally:
+            self._in_settings = False
+
     def _call(self, name: str, *args):
         if self._compiled:
             try:
-                with _recompute_in_graph():
+                with self.settings():
                     return self._fns[name](*args)
             except Exception as e:  # no C compiler / unsupported backend: same maths, eagerly
                 log.warning("torch.compile failed (%s); running eagerly", type(e).__name__)
@@ -241,7 +258,9 @@ class Engine:
         # requires_grad, and a second (inference) graph cost 4-8 s of the ~45 s cold
         # first epoch of SynthTown (side by side).  So every float input the objective may
         # differentiate enters with requires_grad, and no-grad callers drop the graph
-        floats = [*alphas, ctrl.dep_prob, ctrl.split, ctrl.green]
+        # contiguous, because dynamo specialises a graph on its inputs' strides: a table's
+        # column views and a fallback's own controls (one vector) would compile twice
+        floats = [x.contiguous() for x in (*alphas, ctrl.dep_prob, ctrl.split, ctrl.green)]
         if not torch.is_grad_enabled():
             with torch.enable_grad():
                 floats = [x.detach().requires_grad_() for x in floats]
@@ -253,7 +272,7 @@ class Engine:
     def back(self, alphas, ctrl: StepControls, beta_next, t: int | None = None):
         """One step of eq. 3 without the reward term: each location's kernel applied to beta_{t+1}."""
         ctrl = self.timed(ctrl, t)
-        return self._call("back", tuple(alphas), ctrl.dep_prob, ctrl.split, ctrl.green, tuple(beta_next))
+        return self._call("back", tuple(alphas), *(x.contiguous() for x in (ctrl.dep_prob, ctrl.split, ctrl.green)), tuple(beta_next))
 
 
 def _memory_budget_available() -> bool:
@@ -327,17 +346,18 @@ def forward_messages(engine: Engine, policy: Policy, betas=None, objective: Obje
     hist, mean_hist, flow_hist, dep_hist = [alphas], [m], [], [departed]
     value = (rw[:, 0] * m).sum() * wt[0]
     acc = act.start() if act else None
-    for t in range(cm.H):
-        ctrl = policy(t, m, departed)
-        alphas, flows, dep, m, r = engine.core(alphas, betas[t] if betas is not None else None, ctrl, rw[:, t + 1], t)
-        departed = departed + dep
-        value = value + r * wt[t + 1]
-        if act:
-            acc = act.add(t + 1, m, departed, acc)
-        hist.append(list(alphas))
-        mean_hist.append(m)
-        flow_hist.append(flows)
-        dep_hist.append(departed)
+    with engine.settings():
+        for t in range(cm.H):
+            ctrl = policy(t, m, departed)
+            alphas, flows, dep, m, r = engine.core(alphas, betas[t] if betas is not None else None, ctrl, rw[:, t + 1], t)
+            departed = departed + dep
+            value = value + r * wt[t + 1]
+            if act:
+                acc = act.add(t + 1, m, departed, acc)
+            hist.append(list(alphas))
+            mean_hist.append(m)
+            flow_hist.append(flows)
+            dep_hist.append(departed)
     if act:
         value = value + act.total(acc)
     flows = torch.stack(flow_hist) if flow_hist else torch.zeros(0, cm.E, dtype=cm.dtype, device=cm.device)
@@ -363,11 +383,12 @@ def backward_messages(engine: Engine, policy: Policy, traj: Trajectory, objectiv
     begin_pass(policy)
     betas: list = [None] * (cm.H + 1)
     betas[cm.H] = [rtilde(cm.H, b) for b in cm.buckets]
-    for t in range(cm.H - 1, -1, -1):
-        alphas = traj.alphas[t]
-        ctrl = policy(t, traj.mean[t], traj.departed[t])
-        nxt = engine.back(alphas, ctrl, betas[t + 1], t)
-        betas[t] = [rtilde(t, b) + n for b, n in zip(cm.buckets, nxt)]
+    with engine.settings():
+        for t in range(cm.H - 1, -1, -1):
+            alphas = traj.alphas[t]
+            ctrl = policy(t, traj.mean[t], traj.departed[t])
+            nxt = engine.back(alphas, ctrl, betas[t + 1], t)
+            betas[t] = [rtilde(t, b) + n for b, n in zip(cm.buckets, nxt)]
     # add the other components' (count-independent) share of the mixture
     out = []
     for t in range(cm.H + 1):
@@ -399,13 +420,14 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
         acc, al = tuple(flat[:n_acc]), tuple(flat[n_acc:])
         m = means(cm, list(al))
         v = torch.zeros((), dtype=cm.dtype, device=cm.device)
-        for t in range(t0, t1):
-            ctrl = policy(t, m, departed)
-            al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, rw[:, t + 1], t)
-            departed = departed + dep
-            v = v + r * wt[t + 1]
-            if act:
-                acc = act.add(t + 1, m, departed, acc)
+        with engine.settings():
+            for t in range(t0, t1):
+                ctrl = policy(t, m, departed)
+                al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, rw[:, t + 1], t)
+                departed = departed + dep
+                v = v + r * wt[t + 1]
+                if act:
+                    acc = act.add(t + 1, m, departed, acc)
         return (v, departed, *acc, *al)
 
     departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)

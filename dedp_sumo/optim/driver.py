@@ -76,9 +76,9 @@ class OptimizeConfig:
     lost_time_s: float = STARTUP_LOST_S
     departure_interval_s: float | None = None
     #: converged: the value gained less than ``converge_tol`` (relative) over the last
-    #: ``converge_window`` epochs.  Five epochs at 5e-4 is the same gain per epoch as
-    #: ten at 1e-3, and stops SynthTown at epoch 10 instead of 15, where the value had
-    #: levelled off (0.03 per agent gained in those five epochs)
+    #: ``converge_window`` epochs, each epoch's gain valued under one set of messages
+    #: (EPOptimizer.gains).  Five epochs at 5e-4 is the same gain per epoch as ten at
+    #: 1e-3
     converge_window: int = 5
     converge_tol: float = 5e-4
     #: ... and the window's gain is at most this share of the gain since epoch 0: slow,
@@ -240,7 +240,17 @@ class EPOptimizer:
 
     def epoch(self) -> float:
         t0 = time.perf_counter()
+        with self.engine.settings():
+            return self._epoch(t0)
+
+    def _epoch(self, t0: float) -> float:
+        before_refresh = None
         if self.config.inference == "ep" and self.epoch_index % max(1, self.config.ep_refresh) == 0:
+            if self.betas is not None:
+                # the policy's value under the messages it was improved with: new messages
+                # change the objective (SynthTown: -0.1% at epoch 10), and a stop rule
+                # comparing values across them would see that as convergence
+                before_refresh = self.evaluate().value
             self.refresh_messages()
         if self.epoch_index == 0 and self.cmap.cycle_control and isinstance(self.policy, TablePolicy):
             self.search_cycles()
@@ -260,7 +270,10 @@ class EPOptimizer:
             else:
                 self._em_step(float(value.detach()))
         v = float(value.detach())
-        self.history.append({"epoch": self.epoch_index, "value": v, "wall_s": time.perf_counter() - t0})
+        entry = {"epoch": self.epoch_index, "value": v, "wall_s": time.perf_counter() - t0}
+        if before_refresh is not None:
+            entry["value_before_refresh"] = before_refresh
+        self.history.append(entry)
         self.epoch_index += 1
         return v
 
@@ -310,14 +323,21 @@ class EPOptimizer:
             with torch.enable_grad():
                 self._sig_opt.step()
 
+    def gains(self) -> list[float]:
+        """The value gained by each epoch after the first, under one set of messages:
+        across a refresh, from the previous epoch's value to the same policy's value
+        under the messages before the refresh."""
+        h = self.history
+        return [h[i].get("value_before_refresh", h[i]["value"]) - h[i - 1]["value"] for i in range(1, len(h))]
+
     def converged(self) -> bool:
         w = self.config.converge_window
         if len(self.history) <= w:
             return False
-        now, before, first = self.history[-1]["value"], self.history[-1 - w]["value"], self.history[0]["value"]
-        scale = max(abs(before), self.population)
-        gain = now - before
-        return gain / scale < self.config.converge_tol and gain <= self.config.converge_share * max(now - first, 0.0)
+        gains = self.gains()
+        scale = max(abs(self.history[-1 - w]["value"]), self.population)
+        gain = sum(gains[-w:])
+        return gain / scale < self.config.converge_tol and gain <= self.config.converge_share * max(sum(gains), 0.0)
 
     # -- checkpoints -------------------------------------------------------------
     def state_dict(self) -> dict:
