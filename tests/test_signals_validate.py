@@ -113,7 +113,9 @@ def test_a_shorter_cycle_is_found_and_sumo_confirms_it(tmp_path):
     demand, so drivers mostly wait for the other direction's long green.  With
     ``--signal-timing cycle`` the model sees that red time; the cycle search cuts the
     greens (``--controls cycles``), the learned program is written, and SUMO measures
-    less delay."""
+    less delay.  Closed loop, the learned plan runs as the open-loop file has it, and
+    the value-function controller (dedp_value), which switches on the counts, beats the
+    150 s program too."""
     from dedp_sumo.cli import main
     from dedp_sumo.commands.validate import validate
 
@@ -128,10 +130,14 @@ def test_a_shorter_cycle_is_found_and_sumo_confirms_it(tmp_path):
     values = dict(zip(search["factors"], search["values"]))
     assert search["chosen"] < 0.8 and values[search["chosen"]] > values[1.0]
     assert fb["fallen_back"] == [] and (run / "signals.add.xml").is_file()
-    rep = validate(run, tmp_path / "report", runs=SEEDS, baselines=("original",), workers=2, progress=False).report
+    rep = validate(run, tmp_path / "report", runs=SEEDS, baselines=("original",), workers=2, closed_loop=True,
+                   progress=False).report
     orig, dedp = rep["policies"]["original"], rep["policies"]["dedp"]
     assert rep["failed"] == [] and orig["runs_ok"] == dedp["runs_ok"] == SEEDS
     assert dedp["interval95"]["delay_s"][1] < orig["interval95"]["delay_s"][0]
+    closed, value = rep["policies"]["dedp_closed_loop"], rep["policies"]["dedp_value"]
+    assert closed["delay_s"] == dedp["delay_s"] and closed["arrived"] == dedp["arrived"]
+    assert value["runs_ok"] == SEEDS and value["interval95"]["delay_s"][1] < orig["interval95"]["delay_s"][0]
 
 
 def _crossing(tmp_path, *, we_vph: float, ns_vph: float, demand_s: float, end_s: float, cycle_s: float = 90.0):

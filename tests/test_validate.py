@@ -323,9 +323,11 @@ def test_closed_loop_sets_the_policy_greens_on_the_grid(tmp_path, sumo_home):
         assert all(10.0 - 0.05 <= p["durations_s"][i] <= 80.0 + 0.05 for i in (0, 2))  # min/max green
         changed += abs(p["durations_s"][0] - 42.0) >= 2.0
     assert changed >= 8  # the policy differs from the scenario's 42/42 s split
-    for name in ("original", "dedp", "dedp_closed_loop"):
+    for name in ("original", "dedp", "dedp_closed_loop", "dedp_value"):
         assert doc["policies"][name]["runs_ok"] == 1
         assert doc["policies"][name]["arrived"] > 500  # traffic flows under every program
+    value_log = json.loads((rep / "runs" / "dedp_value" / "seed0" / "metrics.json").read_text())["controller"]
+    assert value_log["signals"] == 16 and value_log["switches"] > 16  # it switches on the counts it reads
     # within the first 900 s interval the table's greens are the open-loop file's dedp_0, and
     # both start it at t = 0 in phase 0: SUMO then runs the very same signal timings
     cl, ol = doc["policies"]["dedp_closed_loop"], doc["policies"]["dedp"]

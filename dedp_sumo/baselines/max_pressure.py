@@ -271,7 +271,7 @@ class MaxPressureController:
             if observed is None:
                 observed = _LaneView(traci, self.spec, self._length)
             queue, waiting_q, counts, jammed = observed.around(sig)
-            pressures = [phase_pressure(ms, queue, counts, jammed) for ms in sig.movements]
+            pressures = self.pressures(traci, sig, queue, counts, jammed, now)
             waiting = [any(waiting_q.get((m.in_lane, m.out_edge), 0) > 0 and not jammed.get(m.out_lane, False)
                            for m in ms) for ms in sig.movements]
             nxt = choose_phase(pressures, waiting, sig.current, now, sig.green_since, sig.last_served, self.spec)
@@ -290,6 +290,10 @@ class MaxPressureController:
                 traci.trafficlight.setRedYellowGreenState(sig.tls_id, sig.pending[0][0])
             else:
                 self._green(traci, sig, nxt, now)
+
+    def pressures(self, traci: Any, sig: _Signal, queue, counts, jammed, now: float) -> list[float | None]:
+        """Each green phase's pressure (None: nothing to serve); see :func:`phase_pressure`."""
+        return [phase_pressure(ms, queue, counts, jammed) for ms in sig.movements]
 
     def finish(self, traci: Any) -> dict:
         """What the worker copies into the run's record."""

@@ -24,7 +24,7 @@ import torch
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError, ModelFormatError
 from dedp_sumo.model.io import load_model
-from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig
+from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, saved_config
 from dedp_sumo.optim.export import policy_tables, save_policy
 from dedp_sumo.optim.fallback import MIN_GAIN_S_PER_AGENT
 from dedp_sumo.optim.policies import CONTROLS, CYCLES
@@ -71,9 +71,7 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
     run_dir = Path(run_dir)
     if resume:
         state = _load_checkpoint(run_dir)
-        # checkpoints from before --reward optimized the linear reward
-        # checkpoints from before --lost-time counted 2 s
-        saved = OptimizeConfig(**{"reward": "linear", "lost_time_s": 2.0, **{k: tuple(v) if k == "controls" else v for k, v in state["config"].items()}})
+        saved = saved_config(state["config"])
         for k in ("controls", "policy", "method", "inference", "objective", "seed", "route_interval_s", "signal_interval_s",
                   "signal_timing", "lost_time_s"):
             if getattr(saved, k) != getattr(config, k):

@@ -332,6 +332,17 @@ def _reweighted(alphas, betas):
     return out
 
 
+def _advance(engine: Engine, policy: Policy, betas, rw, act, t: int, alphas, m, departed, acc):
+    """Step t of a forward pass: (alphas, flows, means, departures so far, expected
+    reward, the activity score's running sums) after it."""
+    ctrl = policy(t, m, departed)
+    alphas, flows, dep, m, r = engine.core(alphas, betas[t] if betas is not None else None, ctrl, rw[:, t + 1], t)
+    departed = departed + dep
+    if act:
+        acc = act.add(t + 1, m, departed, acc)
+    return alphas, flows, m, departed, r, acc
+
+
 @torch.no_grad()
 def forward_messages(engine: Engine, policy: Policy, betas=None, objective: Objective | None = None) -> Trajectory:
     """Forward pass (eq. 2), recording every alpha_t; ``betas`` switches on EP."""
@@ -348,12 +359,8 @@ def forward_messages(engine: Engine, policy: Policy, betas=None, objective: Obje
     acc = act.start() if act else None
     with engine.settings():
         for t in range(cm.H):
-            ctrl = policy(t, m, departed)
-            alphas, flows, dep, m, r = engine.core(alphas, betas[t] if betas is not None else None, ctrl, rw[:, t + 1], t)
-            departed = departed + dep
+            alphas, flows, m, departed, r, acc = _advance(engine, policy, betas, rw, act, t, alphas, m, departed, acc)
             value = value + r * wt[t + 1]
-            if act:
-                acc = act.add(t + 1, m, departed, acc)
             hist.append(list(alphas))
             mean_hist.append(m)
             flow_hist.append(flows)
@@ -380,15 +387,7 @@ def backward_messages(engine: Engine, policy: Policy, traj: Trajectory, objectiv
         k = torch.arange(b.size, device=cm.device, dtype=cm.dtype)
         return q_t[t] * (reward[b.start:b.stop, t][:, None] - lo) / span * k[None, :]
 
-    begin_pass(policy)
-    betas: list = [None] * (cm.H + 1)
-    betas[cm.H] = [rtilde(cm.H, b) for b in cm.buckets]
-    with engine.settings():
-        for t in range(cm.H - 1, -1, -1):
-            alphas = traj.alphas[t]
-            ctrl = policy(t, traj.mean[t], traj.departed[t])
-            nxt = engine.back(alphas, ctrl, betas[t + 1], t)
-            betas[t] = [rtilde(t, b) + n for b, n in zip(cm.buckets, nxt)]
+    betas = _own_recursion(engine, policy, traj, rtilde)
     # add the other components' (count-independent) share of the mixture
     out = []
     for t in range(cm.H + 1):
@@ -396,6 +395,52 @@ def backward_messages(engine: Engine, policy: Policy, traj: Trajectory, objectiv
         total = exp_own.sum()
         out.append([bt + (total - exp_own[b.start:b.stop])[:, None] + 1e-12 for b, bt in zip(cm.buckets, betas[t])])
     return out
+
+
+def ep_messages(engine: Engine, policy: Policy, objective: Objective | None = None, sweeps: int = 2):
+    """Algorithm 1's inner loop: ``sweeps`` forward-backward sweeps from mean field;
+    the backward messages of the last."""
+    betas = None
+    for _ in range(max(1, sweeps)):
+        traj = forward_messages(engine, policy, betas, objective)
+        betas = backward_messages(engine, policy, traj, objective)
+    return betas
+
+
+def _own_recursion(engine: Engine, policy: Policy, traj: Trajectory, own) -> list[list[torch.Tensor]]:
+    """Eq. 3's recursion per location, ``beta_t = own(t) + T_t beta_{t+1}``, with each
+    location's own projected kernel of the trajectory (``own(t, bucket)``: [n, S])."""
+    cm = engine.cm
+    begin_pass(policy)
+    betas: list = [None] * (cm.H + 1)
+    betas[cm.H] = [own(cm.H, b) for b in cm.buckets]
+    with engine.settings():
+        for t in range(cm.H - 1, -1, -1):
+            ctrl = policy(t, traj.mean[t], traj.departed[t])
+            nxt = engine.back(traj.alphas[t], ctrl, betas[t + 1], t)
+            betas[t] = [own(t, b) + n for b, n in zip(cm.buckets, nxt)]
+    return betas
+
+
+@torch.no_grad()
+def value_to_go(engine: Engine, policy: Policy, traj: Trajectory, objective: Objective | None = None) -> list[list[torch.Tensor]]:
+    """Per time, location and own count k: the reward (utils, weighted as the
+    objective weights it) that the k individuals there are expected to collect at
+    that location from t on, under the trajectory's projected kernels.  That is the
+    backward messages' own part, before their rescaling into [0, 1] and the
+    mixture's constant terms, which would round the differences between counts
+    away in float32; ``V_t(k - 1) - V_t(k)`` is what the k-th individual there costs
+    (:mod:`dedp_sumo.replay.value_control`)."""
+    cm = engine.cm
+    objective = objective or Objective()
+    wt = objective.weights(cm.H, cm.device, cm.dtype)
+    reward = objective.message_reward(cm, traj.mean)
+
+    def own(t, b):
+        k = torch.arange(b.size, device=cm.device, dtype=cm.dtype)
+        return wt[t] * reward[b.start:b.stop, t][:, None] * k[None, :]
+
+    return _own_recursion(engine, policy, traj, own)
 
 
 #: below this many kernel entries per pass the whole autograd graph is kept (no
@@ -422,12 +467,8 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
         v = torch.zeros((), dtype=cm.dtype, device=cm.device)
         with engine.settings():
             for t in range(t0, t1):
-                ctrl = policy(t, m, departed)
-                al, _, dep, m, r = engine.core(al, betas[t] if betas is not None else None, ctrl, rw[:, t + 1], t)
-                departed = departed + dep
+                al, _, m, departed, r, acc = _advance(engine, policy, betas, rw, act, t, al, m, departed, acc)
                 v = v + r * wt[t + 1]
-                if act:
-                    acc = act.add(t + 1, m, departed, acc)
         return (v, departed, *acc, *al)
 
     departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)

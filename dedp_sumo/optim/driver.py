@@ -29,7 +29,7 @@ import torch
 
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.inference.compiled import CompiledModel, compile_model
-from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, Trajectory, backward_messages, ep_value, forward_messages
+from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, Trajectory, ep_messages, ep_value, forward_messages
 from dedp_sumo.inference.signal_timing import STARTUP_LOST_S, SignalTiming
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.reward import activity_terms
@@ -114,6 +114,14 @@ class OptimizeConfig:
             raise ConfigError("--epochs must be >= 0")
         if self.device.startswith("cuda") and not torch.cuda.is_available():
             raise ConfigError(f"--device {self.device}: CUDA is not available on this machine; use --device cpu")
+
+
+def saved_config(saved: dict) -> OptimizeConfig:
+    """The config a checkpoint or policy file recorded (``asdict``), with the values
+    that files from before an option existed ran with: the linear reward before
+    ``--reward``, a 2 s lost time before ``--lost-time``."""
+    return OptimizeConfig(**{"reward": "linear", "lost_time_s": 2.0,
+                             **{k: tuple(v) if k == "controls" else v for k, v in saved.items()}})
 
 
 def resolve_reward(model: Model, config: OptimizeConfig) -> str:
@@ -207,11 +215,7 @@ class EPOptimizer:
         current policy alone, so a resumed run recomputes them bit for bit."""
         if self.config.inference != "ep":
             return
-        betas = None
-        for _ in range(max(1, self.config.ep_sweeps)):
-            traj = forward_messages(self.engine, self.policy, betas, self.objective)
-            betas = backward_messages(self.engine, self.policy, traj, self.objective)
-        self.betas = betas
+        self.betas = ep_messages(self.engine, self.policy, self.objective, self.config.ep_sweeps)
         self.refresh_snapshot = {"epoch": self.epoch_index, "policy": {k: v.detach().clone() for k, v in self.policy.state_dict().items()}}
 
     # -- improvement -------------------------------------------------------------

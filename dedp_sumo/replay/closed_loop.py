@@ -14,6 +14,9 @@ are applied:
   phase's min and max green, as the policy's control map bounds them), yellow and
   all-red keep their durations; the running phase keeps the time already spent, so a
   change takes effect without restarting the phase;
+* **cycles** (learned cycle lengths and offsets, ``--controls cycles`` without
+  ``signals``) are one fixed plan for the whole horizon: the run's ``signals.add.xml``
+  is loaded and the controller leaves the signals to it;
 * **departures** -> where the model has departure controls (activity plans), the
   controller owns the vehicles: it reads them from the scenario's route files, holds
   them at home (not yet added) or parked at their activity (a stop that only the
@@ -164,8 +167,14 @@ def prepare(run_info, scenario: Scenario, work_dir: Path) -> ReplayPlan:
         route_files = (vt,)
     spec = ClosedLoopSpec(Path(policy).resolve(), Path(run_info.model_file).resolve(), own,
                           "departures" in run_info.controls, float(model.time.step_s), model)
-    return ReplayPlan(POLICY_NAME, route_files=route_files, controller=spec,
-                      notes=f"policy.pt ({run_info.policy_kind}) queried every {model.time.step_s:g} s through libsumo")
+    notes = f"policy.pt ({run_info.policy_kind}) queried every {model.time.step_s:g} s through libsumo"
+    # learned cycles and offsets without green shares are one fixed plan, which the
+    # controller does not switch: it runs as the open-loop file has it
+    signals = run_info.output("signals.add.xml")
+    fixed = (signals,) if signals is not None and "signals" not in run_info.controls else ()
+    if fixed:
+        notes += "; signals: the learned cycles and offsets of signals.add.xml"
+    return ReplayPlan(POLICY_NAME, route_files=route_files, additional_files=fixed, controller=spec, notes=notes)
 
 
 @dataclass
