@@ -70,7 +70,7 @@ from gymnasium import spaces
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.inference.compiled import CompiledModel, compile_model
 from dedp_sumo.inference.ep import Engine
-from dedp_sumo.inference.kernel import StepControls
+from dedp_sumo.inference.kernel import StepControls, backlog_fraction
 from dedp_sumo.model.core import Model
 from dedp_sumo.optim.policies import CONTROLS, ControlMap
 from dedp_sumo.simulate.sampler import Sampler
@@ -218,9 +218,7 @@ class DedpTask:
             i1 = (i0 + 1).clamp(max=self.H - 1)
             w = pos - i0.to(x.dtype)
             planned = curve.gather(0, i0) * (1 - w) + curve.gather(0, i1) * w
-        present = x[:, self.cmap.dep_pos]
-        due = planned - departed
-        return torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
+        return backlog_fraction(planned, x[:, self.cmap.dep_pos], departed)
 
     def controls(self, t, x: torch.Tensor, departed: torch.Tensor, a: torch.Tensor | None) -> StepControls:
         """Batched controls ``[B, n]`` for actions ``a`` (None: the scenario's own)."""

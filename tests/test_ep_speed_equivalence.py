@@ -189,3 +189,30 @@ def test_compile_decision_counts_the_support_buckets(monkeypatch):
     assert _want_compile(cm(59_951, 1440, 2), None) and _want_compile(cm(239_504, 720, 6), None)
     assert not _want_compile(cm(1000, 1440, 2), None)  # unit-test size
     assert _want_compile(cm(1000, 10, 1), True) and not _want_compile(cm(10**6, 1440, 2), False)
+
+
+def test_schedule_inside_the_step_equals_the_policy_applying_it():
+    """A table policy hands the EP engine its departures as the planned curve
+    (``step_controls``), and the step applies the release rule itself; through the
+    policy's own call (the state-dependent path every other caller takes) the same
+    rule runs outside the step.  In float64 the messages, value and gradient of both
+    paths must agree to rounding (1e-12 relative), on a curve moved off the plans'."""
+    model = spaced_chain()
+    vals = {}
+    for path in ("schedule", "state"):
+        cm, eng, pol = _setup(model)
+        with torch.no_grad():
+            pol.dep.add_(torch.linspace(-2.0, 2.0, pol.dep.numel()).reshape(pol.dep.shape))
+        run = pol if path == "schedule" else (lambda t, m, d, pol=pol: pol(t, m, d))
+        if path == "state":
+            run.begin_pass = pol.begin_pass
+        tr = forward_messages(eng, run)
+        betas = backward_messages(eng, run, tr)
+        v = ep_value(eng, run, betas)
+        v.backward()
+        vals[path] = (tr.value, tr.departed, torch.cat([b.flatten() for b in betas[0]]), float(v.detach()), pol.dep.grad.clone())
+    (v0, d0, b0, e0, g0), (v1, d1, b1, e1, g1) = vals["schedule"], vals["state"]
+    assert float(d0[-1].sum()) > 1.0  # people did leave
+    assert abs(v0 - v1) <= 1e-12 * abs(v0) and abs(e0 - e1) <= 1e-12 * abs(e0)
+    assert torch.allclose(d0, d1, rtol=1e-12, atol=1e-12) and torch.allclose(b0, b1, rtol=1e-12, atol=1e-12)
+    assert g0.abs().max() > 1e-8 and (g0 - g1).abs().max() <= 1e-12 * g0.abs().max()

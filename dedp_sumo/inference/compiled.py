@@ -34,6 +34,15 @@ class Bucket:
     family: str = "exact"
     log_binom_K: torch.Tensor | None = None  # [n, S] log C(K, k), -inf above K (binomial buckets)
 
+    def __post_init__(self):
+        # [S, S] constants of the own kernels: ``departing[k, s] = (k - s)^+`` leave when
+        # s of k stay, ``arriving[s, k'] = (k' - s)^+`` arrive.  Inductor vectorises a
+        # loaded operand but computes such an index expression lane by lane (SynthTown
+        # epoch 3.0-3.5 s against 3.8-4.5 s side by side, the same values)
+        s = torch.arange(self.size, device=self.log_binom_thin.device, dtype=self.log_binom_thin.dtype)
+        self.departing = (s[:, None] - s[None, :]).clamp(min=0)
+        self.arriving = self.departing.T.contiguous()
+
     @property
     def kernel_entries(self) -> int:
         """Kernel entries one step computes: the cost unit of a step."""

@@ -13,9 +13,12 @@
   gradient is the exact gradient of the EP objective.  Steps are checkpointed in
   chunks so memory stays O(M S H) for the marginals alone.
 
-The per-step core (kernel, flows, expected reward) is one function that
-``torch.compile`` fuses into a few kernels for long horizons; tiny models run it
-eagerly.  Both give the same numbers.
+The per-step core (a schedule's release rule, kernel, flows, the departures and the
+objective's running sums) is one function that ``torch.compile`` fuses into a few
+kernels for long horizons; tiny models run it eagerly.  Both give the same numbers.
+What stays outside is a few list lookups per step: the small operations that ran
+around the compiled step (the release rule, the value and duration sums, each with
+its autograd node) took a third of a SynthTown epoch.
 """
 from __future__ import annotations
 
@@ -32,6 +35,7 @@ from torch.utils.checkpoint import checkpoint
 from dedp_sumo.inference.compiled import CompiledModel
 from dedp_sumo.inference.kernel import (
     StepControls,
+    backlog_fraction,
     event_flows,
     initial_marginals,
     means,
@@ -79,16 +83,27 @@ class ActivityScore:
         self.dep = torch.as_tensor(np.maximum(terms.departure, 0), dtype=torch.long, device=cm.device)
         self.dep_mask = has_dep.to(cm.dtype)
         self.travel = f(terms.travel[cm.order])
+        # per time point, one column each through a single unbind (a step's inputs)
+        self._columns = list(zip(self.open_h.unbind(1), self.late_h.unbind(1)))
 
     def start(self) -> tuple[torch.Tensor, torch.Tensor]:
         z = torch.zeros(len(self.pos), dtype=self.users.dtype, device=self.users.device)
         return z, z.clone()
 
-    def add(self, t: int, m: torch.Tensor, departed: torch.Tensor, acc):
-        """Person-hours performed and person-hours late up to the end of step t."""
+    def columns(self, t: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """Time point t's weights of :meth:`accumulate`: hours open, hours late."""
+        return self._columns[t]
+
+    def accumulate(self, columns, m: torch.Tensor, departed: torch.Tensor, acc):
+        """The running sums after a time point with ``columns`` and counts ``m``."""
+        open_h, late_h = columns
         here = m[self.pos]
         pending = self.users - here - departed[self.dep] * self.dep_mask if departed.numel() else self.users - here
-        return acc[0] + self.open_h[:, t] * here, acc[1] + self.late_h[:, t] * pending
+        return acc[0] + open_h * here, acc[1] + late_h * pending
+
+    def add(self, t: int, m: torch.Tensor, departed: torch.Tensor, acc):
+        """Person-hours performed and person-hours late up to the end of step t."""
+        return self.accumulate(self.columns(t), m, departed, acc)
 
     def total(self, acc) -> torch.Tensor:
         occupied, late = acc
@@ -127,6 +142,11 @@ class Objective:
         """[M, H+1] the per-individual weights the step core sums each step."""
         return cm.reward if self.activity is None else self.activity.travel
 
+    def step_weights(self, cm: CompiledModel) -> list[torch.Tensor]:
+        """Per time point, the [M] weights whose sum with the counts is that time
+        point's term of the objective (``step_reward`` weighted in time)."""
+        return list((self.step_reward(cm) * self.weights(cm.H, cm.device, cm.dtype)[None, :]).unbind(1))
+
     def message_reward(self, cm: CompiledModel, mean: torch.Tensor) -> torch.Tensor:
         return cm.reward if self.activity is None else self.activity.message_reward(mean)
 
@@ -164,6 +184,7 @@ class Engine:
         #: with a SignalTiming, green shares of the cycle become each step's own green
         self.timing = timing
         self.n_dep = len(dep_facility_positions)
+        self.dep_pos = dep_facility_positions
         dep_ev = torch.nonzero(cm.departure >= 0).flatten()
         self.dep_events, self.dep_events_ctrl = dep_ev, cm.departure[dep_ev]
         dep_of_loc = torch.full((cm.M,), -1, dtype=torch.long, device=cm.device)
@@ -197,13 +218,24 @@ class Engine:
         flows, leave = event_flows(self.cm, views, ctrl, self.dep_of_loc, self.index)
         return propagate(self.cm, alphas, flows, leave), flows
 
-    def _core_eager(self, alphas: tuple, betas: tuple | None, dep_prob, split, green, w):
+    def _released(self, alphas: tuple, dep_prob, planned, departed) -> torch.Tensor:
+        """The step's departure probabilities: given, or by the release rule from the
+        planned curve (inside the compiled step, so a schedule costs no per-step ops)."""
+        return dep_prob if dep_prob is not None else backlog_fraction(planned, means(self.cm, list(alphas))[self.dep_pos], departed)
+
+    def _core_eager(self, alphas: tuple, betas: tuple | None, dep_prob, planned, split, green, departed, value, w,
+                    act, act_columns, acc: tuple):
         views = list(alphas) if betas is None else _reweighted(alphas, betas)
+        dep_prob = self._released(alphas, dep_prob, planned, departed)
         new, flows = self.step(list(alphas), views, StepControls(dep_prob, split, green))
         m = means(self.cm, new)
-        return tuple(new), flows, self.departed(flows), m, (w * m).sum()
+        departed = departed + self.departed(flows)
+        if act is not None:
+            acc = act.accumulate(act_columns, m, departed, acc)
+        return tuple(new), flows, departed, m, value + (w * m).sum(), tuple(acc)
 
-    def _back_eager(self, alphas: tuple, dep_prob, split, green, beta_next: tuple):
+    def _back_eager(self, alphas: tuple, dep_prob, planned, split, green, departed, beta_next: tuple):
+        dep_prob = self._released(alphas, dep_prob, planned, departed)
         flows, leave = event_flows(self.cm, list(alphas), StepControls(dep_prob, split, green), self.dep_of_loc, self.index)
         return tuple(propagate_transposed(self.cm, list(alphas), flows, leave, list(beta_next)))
 
@@ -238,12 +270,23 @@ class Engine:
         """``ctrl`` with each phase's green as step t sees it (see SignalTiming)."""
         if self.timing is None or t is None:
             return ctrl
-        return StepControls(ctrl.dep_prob, ctrl.split, self.timing.green_at(ctrl.green, t, ctrl.cycle_scale, ctrl.offset_shift))
+        return StepControls(ctrl.dep_prob, ctrl.split, self.timing.green_at(ctrl.green, t, ctrl.cycle_scale, ctrl.offset_shift),
+                            planned=ctrl.planned)
 
-    def core(self, alphas, betas, ctrl: StepControls, w, t: int | None = None):
-        """One step forward: (new alphas, flows, departures, means, expected reward)."""
+    def core(self, alphas, betas, ctrl: StepControls, departed, value, w, t: int | None = None,
+             act: "ActivityScore | None" = None, acc: tuple = ()):
+        """One step forward from the marginals ``alphas`` with ``departed`` departures
+        so far and the objective's running ``value`` (and the activity score's running
+        sums ``acc``): (new alphas, flows, departures so far, means, value, acc) after
+        it; ``w`` weighs the new counts into the value."""
         ctrl = self.timed(ctrl, t)
-        if betas is None and self._compiled:
+        act_columns = act.columns(t + 1) if act is not None else ()
+        scheduled = ctrl.dep_prob is None
+        floats = [*alphas, ctrl.planned if scheduled else ctrl.dep_prob, ctrl.split, ctrl.green, departed, value, *acc]
+        args = lambda floats, betas: self._core_args(floats, len(alphas), betas, scheduled, w, act, act_columns)
+        if not self._compiled:
+            return self._call("core", *args(floats, betas))
+        if betas is None:
             # mean field is EP with beta = 1 (the view alpha * 1, renormalised: alpha to
             # rounding); sharing the EP graph saves compiling a mean-field one, a quarter
             # of the compile time of an EP run, whose first sweep is mean field
@@ -251,8 +294,6 @@ class Engine:
                 self._unit_betas = tuple(torch.ones(b.stop - b.start, b.size, dtype=self.cm.dtype, device=self.cm.device)
                                          for b in self.cm.buckets)
             betas = self._unit_betas
-        if not self._compiled:
-            return self._call("core", tuple(alphas), None if betas is None else tuple(betas), ctrl.dep_prob, ctrl.split, ctrl.green, w)
         # one compiled graph serves the no-grad sweeps of a message refresh and the
         # differentiable objective: dynamo keys graphs on grad mode and on every input's
         # requires_grad, and a second (inference) graph cost 4-8 s of the ~45 s cold
@@ -260,19 +301,30 @@ class Engine:
         # differentiate enters with requires_grad, and no-grad callers drop the graph
         # contiguous, because dynamo specialises a graph on its inputs' strides: a table's
         # column views and a fallback's own controls (one vector) would compile twice
-        floats = [x.contiguous() for x in (*alphas, ctrl.dep_prob, ctrl.split, ctrl.green)]
+        floats = [x.contiguous() for x in floats]
         if not torch.is_grad_enabled():
             with torch.enable_grad():
-                floats = [x.detach().requires_grad_() for x in floats]
-                out = self._call("core", tuple(floats[:-3]), tuple(betas), *floats[-3:], w)
-            return tuple(x.detach() for x in out[0]), *(x.detach() for x in out[1:])
-        floats = [x if x.requires_grad else x.detach().requires_grad_() for x in floats]
-        return self._call("core", tuple(floats[:-3]), tuple(betas), *floats[-3:], w)
+                out = self._call("core", *args([x.detach().requires_grad_() for x in floats], betas))
+            return tuple(x.detach() for x in out[0]), *(x.detach() for x in out[1:5]), tuple(x.detach() for x in out[5])
+        return self._call("core", *args([x if x.requires_grad else x.detach().requires_grad_() for x in floats], betas))
 
-    def back(self, alphas, ctrl: StepControls, beta_next, t: int | None = None):
-        """One step of eq. 3 without the reward term: each location's kernel applied to beta_{t+1}."""
+    @staticmethod
+    def _core_args(floats, n: int, betas, scheduled: bool, w, act, act_columns):
+        """``_core_eager``'s arguments from the float inputs (alphas, departures as a
+        rate or a schedule, split, green, departures so far, value, the activity sums)."""
+        alphas, (dep, split, green, departed, value), acc = floats[:n], floats[n:n + 5], floats[n + 5:]
+        return (tuple(alphas), None if betas is None else tuple(betas), None if scheduled else dep, dep if scheduled else None,
+                split, green, departed, value, w, act, act_columns, tuple(acc))
+
+    def back(self, alphas, ctrl: StepControls, beta_next, t: int | None = None, departed: torch.Tensor | None = None):
+        """One step of eq. 3 without the reward term: each location's kernel applied to
+        beta_{t+1} (``departed``: the departures so far, which a schedule's release rule
+        reads)."""
         ctrl = self.timed(ctrl, t)
-        return self._call("back", tuple(alphas), *(x.contiguous() for x in (ctrl.dep_prob, ctrl.split, ctrl.green)), tuple(beta_next))
+        planned = None if ctrl.dep_prob is not None else ctrl.planned.contiguous()
+        dep_prob = None if planned is not None else ctrl.dep_prob.contiguous()
+        return self._call("back", tuple(alphas), dep_prob, planned, ctrl.split.contiguous(), ctrl.green.contiguous(),
+                          departed.contiguous() if planned is not None else None, tuple(beta_next))
 
 
 def _memory_budget_available() -> bool:
@@ -332,15 +384,22 @@ def _reweighted(alphas, betas):
     return out
 
 
-def _advance(engine: Engine, policy: Policy, betas, rw, act, t: int, alphas, m, departed, acc):
-    """Step t of a forward pass: (alphas, flows, means, departures so far, expected
-    reward, the activity score's running sums) after it."""
-    ctrl = policy(t, m, departed)
-    alphas, flows, dep, m, r = engine.core(alphas, betas[t] if betas is not None else None, ctrl, rw[:, t + 1], t)
-    departed = departed + dep
-    if act:
-        acc = act.add(t + 1, m, departed, acc)
-    return alphas, flows, m, departed, r, acc
+def step_controls(policy: Policy, t: int, mean: torch.Tensor, departed: torch.Tensor) -> StepControls:
+    """The policy's controls at step t: as a schedule where the policy can give them
+    without the state (``step_controls(t)``: the engine's step applies the release
+    rule), else from the expected counts and departures so far."""
+    fn = getattr(policy, "step_controls", None)
+    ctrl = fn(t) if fn is not None else None
+    return ctrl if ctrl is not None else policy(t, mean, departed)
+
+
+def _advance(engine: Engine, policy: Policy, betas, weights, act, t: int, alphas, m, departed, value, acc):
+    """Step t of a forward pass: (alphas, flows, means, departures so far, the
+    objective's running value, the activity score's running sums) after it."""
+    ctrl = step_controls(policy, t, m, departed)
+    alphas, flows, departed, m, value, acc = engine.core(alphas, betas[t] if betas is not None else None, ctrl, departed, value,
+                                                         weights[t + 1], t, act, acc)
+    return alphas, flows, m, departed, value, acc
 
 
 @torch.no_grad()
@@ -348,19 +407,17 @@ def forward_messages(engine: Engine, policy: Policy, betas=None, objective: Obje
     """Forward pass (eq. 2), recording every alpha_t; ``betas`` switches on EP."""
     cm = engine.cm
     objective = objective or Objective()
-    wt = objective.weights(cm.H, cm.device, cm.dtype)
-    rw, act = objective.step_reward(cm), objective.activity
+    weights, act = objective.step_weights(cm), objective.activity
     begin_pass(policy)
     alphas = initial_marginals(cm)
     m = means(cm, alphas)
     departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)
     hist, mean_hist, flow_hist, dep_hist = [alphas], [m], [], [departed]
-    value = (rw[:, 0] * m).sum() * wt[0]
-    acc = act.start() if act else None
+    value = (weights[0] * m).sum()
+    acc = act.start() if act else ()
     with engine.settings():
         for t in range(cm.H):
-            alphas, flows, m, departed, r, acc = _advance(engine, policy, betas, rw, act, t, alphas, m, departed, acc)
-            value = value + r * wt[t + 1]
+            alphas, flows, m, departed, value, acc = _advance(engine, policy, betas, weights, act, t, alphas, m, departed, value, acc)
             hist.append(list(alphas))
             mean_hist.append(m)
             flow_hist.append(flows)
@@ -416,8 +473,8 @@ def _own_recursion(engine: Engine, policy: Policy, traj: Trajectory, own) -> lis
     betas[cm.H] = [own(cm.H, b) for b in cm.buckets]
     with engine.settings():
         for t in range(cm.H - 1, -1, -1):
-            ctrl = policy(t, traj.mean[t], traj.departed[t])
-            nxt = engine.back(traj.alphas[t], ctrl, betas[t + 1], t)
+            ctrl = step_controls(policy, t, traj.mean[t], traj.departed[t])
+            nxt = engine.back(traj.alphas[t], ctrl, betas[t + 1], t, traj.departed[t])
             betas[t] = [own(t, b) + n for b, n in zip(cm.buckets, nxt)]
     return betas
 
@@ -452,12 +509,11 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
     """The objective as a differentiable scalar (checkpointed every ``chunk`` steps)."""
     cm = engine.cm
     objective = objective or Objective()
-    wt = objective.weights(cm.H, cm.device, cm.dtype)
-    rw, act = objective.step_reward(cm), objective.activity
+    weights, act = objective.step_weights(cm), objective.activity
     begin_pass(policy)
     # leaves that require grad keep every chunk on the same compiled graph
     alphas = [a.requires_grad_(torch.is_grad_enabled()) for a in initial_marginals(cm)]
-    value = (rw[:, 0] * means(cm, alphas)).sum() * wt[0]
+    value = (weights[0] * means(cm, alphas)).sum()
     # the activity score's running sums travel with the chunks (empty without one)
     acc = act.start() if act else ()
 
@@ -467,8 +523,7 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
         v = torch.zeros((), dtype=cm.dtype, device=cm.device)
         with engine.settings():
             for t in range(t0, t1):
-                al, _, m, departed, r, acc = _advance(engine, policy, betas, rw, act, t, al, m, departed, acc)
-                v = v + r * wt[t + 1]
+                al, _, m, departed, v, acc = _advance(engine, policy, betas, weights, act, t, al, m, departed, v, acc)
         return (v, departed, *acc, *al)
 
     departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)

@@ -25,7 +25,7 @@ field, and the forward x backward reweighted marginal in EP.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import torch
 
@@ -36,7 +36,9 @@ from dedp_sumo.inference.compiled import CompiledModel
 class StepControls:
     """The actions at one step, already mapped to event-rate coefficients."""
 
-    dep_prob: torch.Tensor  # [n_departures] probability that one individual leaves in the step
+    #: [n_departures] probability that one individual leaves in the step; None when
+    #: ``planned`` gives the departures as a schedule instead (see :meth:`released`)
+    dep_prob: torch.Tensor | None
     split: torch.Tensor  # [E] share of the source's sending flow per event
     green: torch.Tensor  # [P] green share of the cycle per green phase
     #: with cycle timing (inference/signal_timing.py) only: [n_signals] factor on each
@@ -44,11 +46,32 @@ class StepControls:
     #: added to its offset; None: the program's own
     cycle_scale: torch.Tensor | None = None
     offset_shift: torch.Tensor | None = None
+    #: [n_departures] cumulative planned departures by the end of the step, when the
+    #: departures follow a schedule: the step's rate then depends on its state, so the
+    #: EP engine computes it inside its compiled step
+    planned: torch.Tensor | None = None
 
     def map(self, fn) -> "StepControls":
         """``fn`` applied to every control that is set."""
         return StepControls(*(None if v is None else fn(v) for v in
-                              (self.dep_prob, self.split, self.green, self.cycle_scale, self.offset_shift)))
+                              (self.dep_prob, self.split, self.green, self.cycle_scale, self.offset_shift, self.planned)))
+
+    def released(self, present: torch.Tensor, departed: torch.Tensor) -> "StepControls":
+        """These controls with ``dep_prob`` set: from ``planned`` by the release rule
+        (:func:`backlog_fraction`) for the people ``present`` at the departure
+        facilities and the departures made so far."""
+        if self.dep_prob is not None or self.planned is None:
+            return self
+        return replace(self, dep_prob=backlog_fraction(self.planned, present, departed))
+
+
+def backlog_fraction(planned: torch.Tensor, present: torch.Tensor, departed: torch.Tensor) -> torch.Tensor:
+    """The schedule's release rule, as SUMO releases a schedule: the planned departures
+    due by now and not yet made leave, as far as people are there, so the share of
+    those present that leaves is ``min(1, (planned - departed) / present)`` (0 where
+    nobody is)."""
+    due = planned - departed
+    return torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
 
 
 def _sending(cm: CompiledModel, b, k: torch.Tensor, p_dep_flat: torch.Tensor) -> torch.Tensor:
@@ -241,14 +264,13 @@ def own_kernels(b, a: torch.Tensor, leave: torch.Tensor, inflow: torch.Tensor):
     S = b.size
     k = torch.arange(S, device=a.device, dtype=a.dtype)
     p = (leave / k.clamp(min=1)[None, :]).clamp(0.0, 1.0)  # [n, S] leave prob given k
-    kk, ss = k[None, :, None], k[None, None, :]
-    B = torch.exp(b.log_binom_thin[None] + ss * _log(1 - p)[:, :, None] + (kk - ss).clamp(min=0) * _log(p)[:, :, None])
+    B = torch.exp(b.log_binom_thin[None] + k[None, None, :] * _log(1 - p)[:, :, None] + b.departing[None] * _log(p)[:, :, None])
     surv = torch.bmm(a[:, None, :], B)[:, 0, :]
     Kf = b.K.to(a.dtype)
     free_k = (Kf[:, None] - k[None, :]).clamp(min=0)
     free = (free_k * surv).sum(-1)
     pin = inflow / torch.maximum(free, inflow).clamp(min=1e-30)  # min(1, inflow/free), finite gradients
-    j = (k[None, None, :] - k[None, :, None]).clamp(min=0)  # k' - s
+    j = b.arriving[None]  # k' - s
     A = torch.exp(b.log_binom_arrive + j * _log(pin)[:, None, None] + (free_k[:, :, None] - j).clamp(min=0) * _log(1 - pin)[:, None, None])
     return B, A, surv
 

@@ -46,6 +46,7 @@ import torch
 from dedp_sumo.inference.ep import Trajectory, forward_messages
 from dedp_sumo.inference.kernel import StepControls
 from dedp_sumo.model.schedule import planned_departures
+from dedp_sumo.optim.policies import contiguous_columns
 
 #: control kinds in the order they are considered
 KINDS = ("departures", "routes", "signals", "cycles")
@@ -117,6 +118,7 @@ class WithOwnControls:
         self.cm, self.cmap = opt.cm, opt.cmap
         self.own = frozenset(own)
         self._curve = planned_curve(opt) if "departures" in self.own and opt.model.departures else None
+        self._curve_cols = contiguous_columns(self._curve) if self._curve is not None else None
         self._adaptive = _adaptive_phase_mask(opt)
         adaptive = set(adaptive_signals(opt.model))
         self._adaptive_sig = torch.as_tensor([i in adaptive for i in range(len(opt.model.signals))], dtype=torch.bool,
@@ -127,13 +129,18 @@ class WithOwnControls:
         if fn is not None:
             fn()
 
+    def step_controls(self, t: int) -> StepControls | None:
+        """As ``TablePolicy.step_controls`` (None when the wrapped policy's controls depend on the state)."""
+        inner = getattr(self.policy, "step_controls", None)
+        return None if inner is None else self._own(inner(t), t)
+
     def __call__(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> StepControls:
-        ctrl = self.policy(t, mean, departed)
-        dep, split, green = ctrl.dep_prob, ctrl.split, ctrl.green
+        return self._own(self.policy(t, mean, departed), t).released(mean[self.cmap.dep_pos], departed)
+
+    def _own(self, ctrl: StepControls, t: int) -> StepControls:
+        dep, split, green, planned = ctrl.dep_prob, ctrl.split, ctrl.green, ctrl.planned
         if self._curve is not None:
-            present = mean[self.cmap.dep_pos]
-            due = self._curve[:, t] - departed
-            dep = torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
+            dep, planned = None, self._curve_cols[t]
         if "routes" in self.own:
             split = self.cm.split0
         scale, shift = ctrl.cycle_scale, ctrl.offset_shift
@@ -146,7 +153,7 @@ class WithOwnControls:
         elif scale is not None:
             # adaptive programs keep their own cycles (cmap bounds them to 1) and offsets
             shift = torch.where(self._adaptive_sig, torch.zeros_like(shift), shift)
-        return StepControls(dep, split, green, scale, shift)
+        return StepControls(dep, split, green, scale, shift, planned)
 
 
 @torch.no_grad()

@@ -22,7 +22,7 @@ import torch
 from torch import nn
 
 from dedp_sumo.inference.compiled import CompiledModel
-from dedp_sumo.inference.kernel import StepControls
+from dedp_sumo.inference.kernel import StepControls, backlog_fraction
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.schedule import planned_departures
 
@@ -42,6 +42,12 @@ OFFSET_PARAM_S = 5.0
 #: share of a facility's departures spread evenly over the day in the initial curve,
 #: so that every interval's logit has a gradient
 CURVE_FLOOR = 1e-5
+
+
+def contiguous_columns(x: torch.Tensor) -> tuple[torch.Tensor, ...]:
+    """The columns of ``x`` [n, m], each contiguous, through one transpose and one
+    unbind (a column view is strided, and the compiled step copies strided inputs)."""
+    return x.T.contiguous().unbind(0)
 
 
 def segment_softmax(logits: torch.Tensor, seg: torch.Tensor, n: int) -> torch.Tensor:
@@ -131,13 +137,12 @@ class ControlMap(nn.Module):
         cum = torch.cumsum(w, dim=1)
         self._curve = torch.repeat_interleave(cum, self.dep_interval, dim=1)[:, : self.cm.H] if self.dep_interval > 1 else cum
         # one column per step through a single unbind: indexing ``_curve[:, t]`` per step
-        # would make every step's backward materialise a zero [n_dep, H] gradient
-        self._curve_cols = self._curve.unbind(1)
+        # would make every step's backward materialise a zero [n_dep, H] gradient; rows
+        # of the transpose, so that each is contiguous (what the compiled step takes)
+        self._curve_cols = contiguous_columns(self._curve)
 
     def backlog_fraction(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> torch.Tensor:
-        present = mean[self.dep_pos]
-        due = self._curve_cols[t] - departed
-        return torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
+        return backlog_fraction(self._curve_cols[t], mean[self.dep_pos], departed)
 
     def cycle_timing(self, cyc: torch.Tensor, off: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Per signal: the factor on its green time (within [cycle_lo, cycle_hi]) and
@@ -195,15 +200,21 @@ class TablePolicy(nn.Module):
         ctl = c.to_controls(c.dep_total, c.base_div_logit[:, None] + self.div, c.base_sig_logit[:, None] + self.sig)
         self._split, self._green = ctl.split, ctl.green
         # per-interval columns through one unbind each (see ControlMap.set_curve)
-        self._split_cols = ctl.split.unbind(1) if ctl.split.dim() == 2 else None
-        self._green_cols = ctl.green.unbind(1) if ctl.green.dim() == 2 else None
+        self._split_cols = contiguous_columns(ctl.split) if ctl.split.dim() == 2 else None
+        self._green_cols = contiguous_columns(ctl.green) if ctl.green.dim() == 2 else None
         self._timing = c.cycle_timing(self.cyc, self.off) if c.cycle_control else (None, None)
 
-    def forward(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> StepControls:
+    def step_controls(self, t: int) -> StepControls:
+        """Step t's controls with the departures as the planned curve (``planned``):
+        nothing here depends on the state, so the EP engine applies the release rule
+        inside its compiled step instead of in a dozen small operations per step."""
         c = self.cmap
         split = self._split_cols[t // c.route_interval] if self._split_cols is not None else self._split
         green = self._green_cols[t // c.signal_interval] if self._green_cols is not None else self._green
-        return StepControls(c.backlog_fraction(t, mean, departed), split, green, *self._timing)
+        return StepControls(None, split, green, *self._timing, planned=c._curve_cols[t])
+
+    def forward(self, t: int, mean: torch.Tensor, departed: torch.Tensor) -> StepControls:
+        return self.step_controls(t).released(mean[self.cmap.dep_pos], departed)
 
 
 def mlp(n_in: int, n_out: int, hidden: int = 64, layers: int = 4) -> nn.Sequential:

@@ -30,7 +30,7 @@ import torch
 
 from dedp_sumo.inference.compiled import CompiledModel
 from dedp_sumo.inference.ep import Engine, Objective, begin_pass
-from dedp_sumo.inference.kernel import StepControls
+from dedp_sumo.inference.kernel import StepControls, backlog_fraction
 from dedp_sumo.simulate.dynamics import event_rates, move_counts, open_loop_of, stack_controls
 
 
@@ -179,10 +179,7 @@ class BatchedTablePolicy:
     def __call__(self, t: int, x: torch.Tensor, departed: torch.Tensor) -> StepControls:
         c = self.policy.cmap
         shared = self.policy(t, x[0], departed[0])
-        present = x[:, c.dep_pos]
-        due = c._curve[:, t][None, :] - departed
-        d = torch.where(present > 1e-9, due / present.clamp(min=1e-9), torch.zeros_like(due)).clamp(0.0, 1.0)
-        return replace(shared, dep_prob=d)
+        return replace(shared, dep_prob=backlog_fraction(c._curve[:, t][None, :], x[:, c.dep_pos], departed))
 
 
 def _controls_for(policy, ol, t, x, departed, batched: bool) -> StepControls:
