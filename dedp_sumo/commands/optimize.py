@@ -4,7 +4,8 @@ RUN_DIR receives the policy file, ``training.csv`` (epoch,value,wall_s),
 ``prediction.csv`` (expected count per location and step under the final policy),
 ``training.png`` and SUMO-native ``signals.add.xml`` / ``routes.rou.xml`` for the
 controls optimised.  A checkpoint is written atomically after every epoch; Ctrl-C
-or SIGTERM stops after writing the outputs of the last complete epoch, and
+or SIGTERM stops at the end of the running epoch (a second one at once, back to the
+last complete epoch) and writes the outputs of the last complete epoch, and
 ``--resume`` continues from the checkpoint.
 """
 from __future__ import annotations
@@ -87,12 +88,19 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
         opt.load_state_dict(state)
 
     interrupted = False
-    previous = signal.getsignal(signal.SIGTERM)
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+    stop_requested = []
 
-    def on_term(signum, frame):
-        raise KeyboardInterrupt
+    def on_stop(signum, frame):
+        # the first Ctrl-C or SIGTERM stops at the end of the running epoch, after its
+        # checkpoint (an exception raised anywhere in an epoch could land inside torch's
+        # or the checkpoint writer's own code); a second one stops at once
+        if stop_requested:
+            raise KeyboardInterrupt
+        stop_requested.append(signum)
 
-    signal.signal(signal.SIGTERM, on_term)
+    for sig in previous:
+        signal.signal(sig, on_stop)
     bar = None
     try:
         from tqdm.auto import tqdm
@@ -104,6 +112,8 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
             _save_checkpoint(run_dir, o, str(model_file))
             bar.update(1)
             bar.set_postfix(value=f"{o.history[-1]['value']:.2f}", per_agent=f"{o.history[-1]['value'] / o.population:.3f}")
+            if stop_requested:
+                raise KeyboardInterrupt
 
         opt.run(on_epoch)
     except KeyboardInterrupt:
@@ -115,7 +125,8 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
     finally:
         if bar is not None:
             bar.close()
-        signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     outputs = write_outputs(opt, run_dir, str(model_file), fallback_margin_s=fallback_margin_s)
     return OptimizeResult(run_dir, opt.epoch_index, opt.history[-1]["value"] if opt.history else float("nan"), interrupted, outputs)
 
