@@ -32,11 +32,10 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import math
 import re
 import sys
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable
 
@@ -212,7 +211,7 @@ def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run
     ``training.csv``, ``prediction.csv`` and ``run.json``, so that ``validate`` can
     replay it in SUMO."""
     from dedp_sumo.commands.optimize import _id_map
-    from dedp_sumo.optim.export import POLICY_FORMAT, POLICY_VERSION
+    from dedp_sumo.optim.export import POLICY_FORMAT, POLICY_VERSION, write_prediction_csv, write_training_csv
     from dedp_sumo.replay.sumo_outputs import write_routes_from_tables, write_signal_programs
 
     run_dir = Path(run_dir)
@@ -234,19 +233,10 @@ def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run
         torch.save(doc, fh)
     written.append("policy.pt")
     if history:
-        with atomic_write(run_dir / "training.csv") as fh:
-            w = csv.writer(fh)
-            w.writerow(["epoch", "value", "wall_s"])
-            for h in history:
-                w.writerow([h["epoch"], repr(h["value"]), f"{h['wall_s']:.4f}"])
+        write_training_csv(run_dir / "training.csv", history)
         written.append("training.csv")
     if mean_counts is not None:
-        times = model.time.begin_s + model.time.step_s * np.arange(mean_counts.shape[0])
-        with atomic_write(run_dir / "prediction.csv") as fh:
-            w = csv.writer(fh)
-            w.writerow(["time_s"] + [l.id for l in model.locations])
-            for t in range(mean_counts.shape[0]):
-                w.writerow([f"{times[t]:g}"] + [f"{x:.6g}" for x in mean_counts[t]])
+        write_prediction_csv(run_dir / "prediction.csv", model, mean_counts)
         written.append("prediction.csv")
     with atomic_write(run_dir / "run.json") as fh:
         json.dump({"model_file": model_file, "method": name, "value": value, "config": {"controls": list(controls)},

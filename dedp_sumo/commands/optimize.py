@@ -11,7 +11,6 @@ last complete epoch) and writes the outputs of the last complete epoch, and
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import signal
 import sys
@@ -26,7 +25,7 @@ from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError, ModelFormatError
 from dedp_sumo.model.io import load_model
 from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, saved_config
-from dedp_sumo.optim.export import policy_tables, save_policy
+from dedp_sumo.optim.export import policy_tables, save_policy, write_prediction_csv, write_training_csv
 from dedp_sumo.optim.fallback import MIN_GAIN_S_PER_AGENT
 from dedp_sumo.optim.policies import CONTROLS, CYCLES
 
@@ -158,19 +157,9 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     written = []
     save_policy(run_dir / "policy.pt", opt, tables, model_file)
     written.append("policy.pt")
-    with atomic_write(run_dir / "training.csv") as fh:
-        w = csv.writer(fh)
-        w.writerow(["epoch", "value", "wall_s"])
-        for h in opt.history:
-            w.writerow([h["epoch"], repr(h["value"]), f"{h['wall_s']:.4f}"])
+    write_training_csv(run_dir / "training.csv", opt.history)
     written.append("training.csv")
-    mean = cm.to_model_order(traj.mean.T).T.cpu().numpy()  # [H+1, M] model order
-    times = model.time.begin_s + model.time.step_s * np.arange(model.time.steps + 1)
-    with atomic_write(run_dir / "prediction.csv") as fh:
-        w = csv.writer(fh)
-        w.writerow(["time_s"] + [l.id for l in model.locations])
-        for t in range(mean.shape[0]):
-            w.writerow([f"{times[t]:g}"] + [f"{x:.6g}" for x in mean[t]])
+    write_prediction_csv(run_dir / "prediction.csv", model, cm.to_model_order(traj.mean.T).T.cpu().numpy())
     written.append("prediction.csv")
     _plot_training(opt, run_dir / "training.png")
     written.append("training.png")

@@ -6,6 +6,7 @@ the torch state to rebuild an NN policy for closed-loop control.
 """
 from __future__ import annotations
 
+import csv
 import os
 from dataclasses import asdict
 from pathlib import Path
@@ -15,7 +16,6 @@ import torch
 
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ModelFormatError
-from dedp_sumo.inference.kernel import StepControls
 
 POLICY_FORMAT = "dedp-sumo-policy"
 POLICY_VERSION = 1
@@ -69,6 +69,26 @@ def save_policy(path: Path, opt, tables: dict, model_file: str) -> None:
     }
     with atomic_write(path, "wb") as fh:
         torch.save(doc, fh)
+
+
+def write_training_csv(path: Path, history: list[dict]) -> None:
+    """``training.csv``: ``epoch,value,wall_s`` per epoch (value: total reward per episode)."""
+    with atomic_write(path) as fh:
+        w = csv.writer(fh)
+        w.writerow(["epoch", "value", "wall_s"])
+        for h in history:
+            w.writerow([h["epoch"], repr(h["value"]), f"{h['wall_s']:.4f}"])
+
+
+def write_prediction_csv(path: Path, model, mean: np.ndarray) -> None:
+    """``prediction.csv``: the expected count per location (columns, model order) per
+    time point (rows, ``mean[t]``)."""
+    times = model.time.begin_s + model.time.step_s * np.arange(mean.shape[0])
+    with atomic_write(path) as fh:
+        w = csv.writer(fh)
+        w.writerow(["time_s"] + [l.id for l in model.locations])
+        for t in range(mean.shape[0]):
+            w.writerow([f"{times[t]:g}"] + [f"{x:.6g}" for x in mean[t]])
 
 
 def load_policy(path: str | os.PathLike) -> dict:
