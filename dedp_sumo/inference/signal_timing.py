@@ -17,7 +17,7 @@ cycle timing (:class:`~dedp_sumo.inference.kernel.StepControls` ``cycle_scale`` 
 yellow and all-red phases keep theirs, and the offset moves by the shift.  On the
 bundled grid at 5 s steps (with the start-up lost time below) the model's value rises
 as netgenerate's 90 s programs are cut to shorter cycles, down to 19-29 s, where it is
-flat within 0.04%, and falls at 14 s.  SUMO's delay (5 seeds, offsets learned) is
+flat within 0.04%, and falls at 14 s.  SUMO's delay (5 seeds, offsets by gradient) is
 101.1 s under the programs, 85.4 s at 44 s cycles, 76.2 s at 29 s and 84.2 s at 19 s:
 the model does not price what SUMO loses at the shortest cycles.  That loss is not
 waiting (34.6 s per vehicle at 19 s against 36.7 s at 29 s) but the time lost beyond

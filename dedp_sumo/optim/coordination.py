@@ -1,0 +1,116 @@
+"""Progression offsets: the green waves a traffic engineer would try first.
+
+A fixed-time plan's offsets decide whether a platoon released by one signal meets
+green or red at the next.  The model's links are memoryless (a vehicle leaves at a
+rate, so a platoon disperses within one link), so it sees a fraction of what
+coordination is worth, and its gradient in the offsets leads elsewhere.  On the
+bundled grid at 28.7 s cycles (5 s steps) the model values the two-way pattern below
+1.8 s per vehicle above the programs' equal offsets, where SUMO measures 14.6 s less
+delay (83.4 s against 68.8 s, 5 seeds); the offsets' gradient from equal offsets
+ended at 76.2 s.  So the cycle search (``EPOptimizer.search_cycles``) values these
+patterns at every cycle, and a pattern it keeps is not followed down the gradient.
+
+Signals are linked where a road link leaves one and is controlled by another; the
+link's free-flow time is the travel time between them.  From a peripheral signal of
+each connected group (the root, which keeps its own offset), ``d`` is the shortest
+such travel time (either direction), and the candidates move every other signal of
+the group to the root's offset plus
+
+* ``forward``: ``d``, a wave away from the root;
+* ``backward``: ``-d``, a wave towards it;
+* ``two_way``: half a cycle for every link on the way whose travel time rounds to an
+  odd number of half cycles: the textbook bidirectional progression.  With the cycle
+  twice the block travel time, neighbours alternate by half a cycle and both
+  directions ride a wave.
+
+Only fixed-time (``static``) programs are moved; adaptive ones run as they are.
+"""
+from __future__ import annotations
+
+import heapq
+import math
+from collections import defaultdict
+
+import numpy as np
+
+from dedp_sumo.model.core import Model
+
+PATTERNS = ("forward", "backward", "two_way")
+
+
+def signal_travel_times(model: Model) -> dict[tuple[int, int], float]:
+    """Free-flow seconds from signal a to signal b over one road link, for every link
+    that a's movements feed and b's movements leave (the fastest where several do)."""
+    into: dict[int, set[int]] = defaultdict(set)  # link -> signals that feed it
+    out_of: dict[int, set[int]] = defaultdict(set)  # link -> signals that control its exits
+    for e in model.events:
+        if e.signal >= 0:
+            into[e.dst].add(e.signal)
+            out_of[e.src].add(e.signal)
+    times: dict[tuple[int, int], float] = {}
+    for link, upstream in into.items():
+        loc = model.locations[link]
+        if loc.kind != "link" or loc.freespeed_mps <= 0:
+            continue
+        tau = loc.length_m / loc.freespeed_mps
+        for a in upstream:
+            for b in out_of.get(link, ()):
+                if a != b:
+                    times[(a, b)] = min(tau, times.get((a, b), math.inf))
+    return times
+
+
+def _shortest_paths(adj: dict[int, dict[int, float]], root: int) -> tuple[dict[int, float], dict[int, int]]:
+    """Dijkstra from ``root``: travel time to every signal it reaches, and each one's
+    predecessor on the way."""
+    dist, parent = {root: 0.0}, {root: root}
+    heap = [(0.0, root)]
+    while heap:
+        d, u = heapq.heappop(heap)
+        if d > dist[u]:
+            continue
+        for v, w in sorted(adj[u].items()):
+            if d + w < dist.get(v, math.inf) - 1e-9:
+                dist[v], parent[v] = d + w, u
+                heapq.heappush(heap, (d + w, v))
+    return dist, parent
+
+
+def progression_offsets(model: Model, cycles_s: np.ndarray) -> dict[str, np.ndarray]:
+    """Per pattern, the offset in seconds of every signal (``cycles_s``: each signal's
+    cycle under the plan valued).  Signals that are not fixed-time, or that no
+    coordinated neighbour reaches, keep their programs' own offsets."""
+    n = len(model.signals)
+    own = np.array([s.offset_s for s in model.signals], dtype=float)
+    cyc = np.maximum(np.asarray(cycles_s, dtype=float), 1e-9)
+    movable = [s.kind == "static" and bool(s.green_phases) for s in model.signals]
+    adj: dict[int, dict[int, float]] = defaultdict(dict)
+    for (a, b), tau in signal_travel_times(model).items():
+        if movable[a] and movable[b]:
+            w = min(tau, adj[a].get(b, math.inf))
+            adj[a][b] = adj[b][a] = w
+    out = {k: own.copy() for k in PATTERNS}
+    seen: set[int] = set()
+    for start in range(n):
+        if start in seen or not adj[start]:
+            continue
+        group = sorted(_shortest_paths(adj, start)[0])
+        seen |= set(group)
+        # the group's most peripheral signal, lowest index on ties: an end of a
+        # corridor, a corner of a grid
+        ecc = {u: max(_shortest_paths(adj, u)[0].values()) for u in group}
+        root = max(group, key=lambda u: ecc[u])
+        dist, parent = _shortest_paths(adj, root)
+        base = own[root]  # the root keeps its offset
+        for u in sorted(dist, key=dist.get):
+            out["forward"][u] = (base + dist[u]) % cyc[u]
+            out["backward"][u] = (base - dist[u]) % cyc[u]
+            # half cycles counted link by link along the path: rounding the sum instead
+            # drifts by a half cycle every few links where the travel time is not
+            # exactly half the cycle (the grid: 12.9 s links, 28.7 s cycles)
+            hops, v = 0, u
+            while v != root:
+                hops += int(round(adj[parent[v]][v] / (cyc[u] / 2.0)))
+                v = parent[v]
+            out["two_way"][u] = (base + (hops % 2) * cyc[u] / 2.0) % cyc[u]
+    return out
