@@ -77,7 +77,8 @@ def test_the_search_keeps_the_wave_along_a_one_way_corridor():
     from dedp_sumo.optim.policies import OFFSET_PARAM_S
 
     m = corridor(offsets=(0.0,) * 4, through=200, spacing=3.0, side_every=20.0, steps=200)
-    cfg = OptimizeConfig(controls=("cycles",), signal_timing="cycle", epochs=2)
+    # mean-field messages: the search is the same, and fewer graphs compile (21 s, not 50)
+    cfg = OptimizeConfig(controls=("cycles",), signal_timing="cycle", epochs=2, inference="meanfield")
     opt = EPOptimizer(m, cfg)
     opt.run()
     search = opt.cycle_search
