@@ -7,7 +7,7 @@ import pytest
 
 from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model
 from dedp_sumo.model.core import Scoring, SignalPhase, SignalPlan, TimeGrid
-from dedp_sumo.optim.coordination import progression_offsets, signal_travel_times
+from dedp_sumo.optim.coordination import Progression, signal_travel_times
 from models import link, trips
 
 PHASES = (SignalPhase("Gr", 27, 5, 60), SignalPhase("yr", 3, 3, 3), SignalPhase("rG", 27, 5, 60), SignalPhase("ry", 3, 3, 3))
@@ -51,7 +51,7 @@ def test_travel_times_follow_the_links_between_signals():
 def test_waves_from_the_corridor_end_and_the_two_way_pattern():
     m = corridor()
     cycles = np.full(5, 30.0)
-    p = progression_offsets(m, cycles)
+    p = Progression.of(m).offsets(cycles)
     # J0 and J3 are both 45 s from the far end: J0, the lower index, is the root
     assert p["forward"] == pytest.approx([0.0, 15.0, 5.0, 15.0, 3.0])
     assert p["backward"] == pytest.approx([0.0, 15.0, 25.0, 15.0, 3.0])
@@ -63,7 +63,7 @@ def test_waves_from_the_corridor_end_and_the_two_way_pattern():
 
 def test_only_fixed_time_programs_move():
     m = corridor(kinds=("static", "static", "actuated", "static"))
-    p = progression_offsets(m, np.full(5, 40.0))
+    p = Progression.of(m).offsets(np.full(5, 40.0))
     # J2 is adaptive: J0-J1 is one group, J3 is left alone (no fixed-time neighbour)
     assert p["forward"] == pytest.approx([0.0, 15.0, 0.0, 7.0, 3.0])
     assert p["two_way"] == pytest.approx([0.0, 20.0, 0.0, 7.0, 3.0])
@@ -104,3 +104,21 @@ def test_the_two_way_pattern_wins_among_patterns_the_model_cannot_tell_apart():
     assert choose_offsets({"own": -10.0, "forward": -1.0, "backward": -5.0, "two_way": -8.0}, 3.0) == "forward"
     # of the close ones without the two-way pattern, the best
     assert choose_offsets({"own": -10.0, "forward": -2.0, "backward": -1.0, "two_way": -8.0}, 3.0) == "backward"
+
+
+def test_the_grid_gets_the_checkerboard():
+    """The bundled grid's 12.9 s links at a 28.7 s cycle: rounded link by link, every
+    block is half a cycle, so neighbours alternate (a checkerboard); summing the
+    travel times first would put C3, five blocks from A0, back in phase with it."""
+    from conftest import REPO
+    from dedp_sumo.importers.sumo import import_sumo
+
+    m = import_sumo(REPO / "networks" / "grid" / "grid.sumocfg", [])
+    ids = [s.id for s in m.signals]
+    cycle = 84 * 0.27 + 6
+    p = Progression.of(m).offsets(np.full(len(ids), cycle))
+    blocks = np.array(["ABCD".index(i[0]) + int(i[1]) for i in ids])  # from A0, the root
+    assert p["two_way"] == pytest.approx(np.where(blocks % 2 == 1, cycle / 2, 0.0))
+    tau = signal_travel_times(m)[(ids.index("A0"), ids.index("A1"))]
+    assert tau == pytest.approx(179.2 / 13.89)
+    assert p["forward"] == pytest.approx(np.mod(blocks * tau, cycle))

@@ -30,6 +30,7 @@ from __future__ import annotations
 import heapq
 import math
 from collections import defaultdict
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -76,41 +77,56 @@ def _shortest_paths(adj: dict[int, dict[int, float]], root: int) -> tuple[dict[i
     return dist, parent
 
 
-def progression_offsets(model: Model, cycles_s: np.ndarray) -> dict[str, np.ndarray]:
-    """Per pattern, the offset in seconds of every signal (``cycles_s``: each signal's
-    cycle under the plan valued).  Signals that are not fixed-time, or that no
-    coordinated neighbour reaches, keep their programs' own offsets."""
-    n = len(model.signals)
-    own = np.array([s.offset_s for s in model.signals], dtype=float)
-    cyc = np.maximum(np.asarray(cycles_s, dtype=float), 1e-9)
-    movable = [s.kind == "static" and bool(s.green_phases) for s in model.signals]
-    adj: dict[int, dict[int, float]] = defaultdict(dict)
-    for (a, b), tau in signal_travel_times(model).items():
-        if movable[a] and movable[b]:
-            w = min(tau, adj[a].get(b, math.inf))
-            adj[a][b] = adj[b][a] = w
-    out = {k: own.copy() for k in PATTERNS}
-    seen: set[int] = set()
-    for start in range(n):
-        if start in seen or not adj[start]:
-            continue
-        group = sorted(_shortest_paths(adj, start)[0])
-        seen |= set(group)
-        # the group's most peripheral signal, lowest index on ties: an end of a
-        # corridor, a corner of a grid
-        ecc = {u: max(_shortest_paths(adj, u)[0].values()) for u in group}
-        root = max(group, key=lambda u: ecc[u])
-        dist, parent = _shortest_paths(adj, root)
-        base = own[root]  # the root keeps its offset
-        for u in sorted(dist, key=dist.get):
-            out["forward"][u] = (base + dist[u]) % cyc[u]
-            out["backward"][u] = (base - dist[u]) % cyc[u]
-            # half cycles counted link by link along the path: rounding the sum instead
-            # drifts by a half cycle every few links where the travel time is not
-            # exactly half the cycle (the grid: 12.9 s links, 28.7 s cycles)
-            hops, v = 0, u
-            while v != root:
-                hops += int(round(adj[parent[v]][v] / (cyc[u] / 2.0)))
-                v = parent[v]
-            out["two_way"][u] = (base + (hops % 2) * cyc[u] / 2.0) % cyc[u]
-    return out
+@dataclass(frozen=True)
+class Progression:
+    """The signal graph's shortest-path trees, one per connected group of fixed-time
+    signals; built once per model, the patterns then follow for any cycles."""
+
+    own: np.ndarray  # every signal's own offset (s)
+    #: per group, (signal, predecessor, seconds from it, seconds from the root), the
+    #: root first and every signal after its predecessor
+    trees: tuple[tuple[tuple[int, int, float, float], ...], ...]
+
+    @classmethod
+    def of(cls, model: Model) -> "Progression":
+        movable = [s.kind == "static" and bool(s.green_phases) for s in model.signals]
+        adj: dict[int, dict[int, float]] = defaultdict(dict)
+        for (a, b), tau in signal_travel_times(model).items():
+            if movable[a] and movable[b]:
+                w = min(tau, adj[a].get(b, math.inf))
+                adj[a][b] = adj[b][a] = w
+        trees, seen = [], set()
+        for start in range(len(model.signals)):
+            if start in seen or not adj[start]:
+                continue
+            # a peripheral signal by two sweeps (the farthest from the farthest; the
+            # lower index of the two ends): an end of a corridor, a corner of a grid
+            d0, _ = _shortest_paths(adj, start)
+            seen |= set(d0)
+            u = max(sorted(d0), key=d0.get)
+            du, _ = _shortest_paths(adj, u)
+            root = min(u, max(sorted(du), key=du.get))
+            dist, parent = _shortest_paths(adj, root)
+            order = sorted(dist, key=lambda v: (dist[v], v))
+            trees.append(tuple((v, parent[v], adj[parent[v]].get(v, 0.0), dist[v]) for v in order))
+        return cls(np.array([s.offset_s for s in model.signals], dtype=float), tuple(trees))
+
+    def offsets(self, cycles_s: np.ndarray) -> dict[str, np.ndarray]:
+        """Per pattern, the offset in seconds of every signal (``cycles_s``: each
+        signal's cycle under the plan valued).  Signals that are not fixed-time, or
+        that no coordinated neighbour reaches, keep their programs' own offsets."""
+        cyc = np.maximum(np.asarray(cycles_s, dtype=float), 1e-9)
+        out = {k: self.own.copy() for k in PATTERNS}
+        for tree in self.trees:
+            base = self.own[tree[0][0]]  # the root keeps its offset
+            odd: dict[int, int] = {}
+            for v, up, tau, d in tree:
+                out["forward"][v] = (base + d) % cyc[v]
+                out["backward"][v] = (base - d) % cyc[v]
+                # half cycles counted link by link along the path: rounding the sum
+                # instead drifts by a half cycle every few links where the travel time
+                # is not exactly half the cycle (the grid: 12.9 s links, 28.7 s cycles)
+                odd[v] = 0 if v == up else (odd[up] + int(round(tau / (cyc[v] / 2.0)))) % 2
+                out["two_way"][v] = (base + odd[v] * cyc[v] / 2.0) % cyc[v]
+        return out
+

@@ -33,7 +33,7 @@ from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, Trajectory,
 from dedp_sumo.inference.signal_timing import STARTUP_LOST_S, SignalTiming
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.reward import activity_terms
-from dedp_sumo.optim.coordination import progression_offsets
+from dedp_sumo.optim.coordination import Progression
 from dedp_sumo.optim.policies import CONTROLS, CYCLES, OFFSET_PARAM_S, ControlMap, NNPolicy, TablePolicy
 
 
@@ -249,12 +249,13 @@ class EPOptimizer:
         greens = np.array([sum(sp.phases[j].duration_s for j in sp.green_phases) for sp in self.model.signals])
         fixed = np.array([sp.cycle_s for sp in self.model.signals]) - greens
         own = np.array([sp.offset_s for sp in self.model.signals])
+        progression = Progression.of(self.model)
         plans: dict[float, dict[str, float]] = {}
         shifts: dict[float, dict[str, torch.Tensor]] = {}
         for f in CYCLE_FACTORS:
             scale = torch.full_like(pol.cyc, f).clamp(min=c.cycle_lo, max=c.cycle_hi)
             pol.cyc.copy_(scale)
-            patterns = progression_offsets(self.model, scale.cpu().numpy() * greens + fixed)
+            patterns = progression.offsets(scale.cpu().numpy() * greens + fixed)
             # a pattern that moves no signal (a lone signal, adaptive ones) is the own plan
             shifts[f] = {"own": torch.zeros_like(pol.off)} | {
                 k: torch.as_tensor((v - own) / OFFSET_PARAM_S, dtype=pol.off.dtype, device=pol.off.device)
