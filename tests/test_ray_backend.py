@@ -59,12 +59,14 @@ def _ray_pids() -> set[int]:
     return out
 
 
-def _alive(needle: str) -> list[int]:
+def _alive(needle: str, env: str | None = None) -> list[int]:
+    """Processes whose command line holds ``needle`` (and whose environment ``env``)."""
     out = []
     for p in Path("/proc").iterdir():
         if p.name.isdigit():
             try:
-                if needle in (p / "cmdline").read_bytes().decode(errors="replace"):
+                if needle in (p / "cmdline").read_bytes().decode(errors="replace") and (
+                        env is None or env.encode() in (p / "environ").read_bytes().split(b"\0")):
                     out.append(int(p.name))
             except OSError:
                 pass
@@ -114,8 +116,10 @@ def test_ray_results_equal_the_local_pool_and_faults_are_reported_alike(chain, t
     assert "WorkerCrashedError" in lost.reason and "\n" not in lost.reason
 
     # nothing left running: no SUMO worker, no Ray process of this session
-    for s in _batch(chain, tmp_path / "ray"):
-        assert not _alive(str(Path(s.out_dir) / "spec.pkl")), s.plan.policy
+    from dedp_sumo.replay.pool import SPEC_DIR_PREFIX
+    from dedp_sumo.replay.ray_backend import BACKEND_ENV
+
+    assert not _alive(SPEC_DIR_PREFIX, env=f"{BACKEND_ENV}=ray")
     deadline = time.monotonic() + 20
     while (_ray_pids() - before) and time.monotonic() < deadline:
         time.sleep(0.5)

@@ -8,6 +8,7 @@ runs stop at 07:00, and the grid runs for 10 minutes.
 from __future__ import annotations
 
 import json
+import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -184,12 +185,18 @@ def test_faults_are_reported_and_the_rest_completes(st_run, tmp_path):
         assert doc["policies"][bad]["runs_ok"] == 0 and doc["policies"][bad]["delay_s"] is None
     md = (tmp_path / "rep" / "report.md").read_text()
     assert "killed by SIGKILL" in md and "timeout after 12 s" in md
-    # the hung worker is gone, not left running
-    spec = str(tmp_path / "rep" / "runs" / "hung" / "seed0" / "spec.pkl")
+    # the hung worker is gone, not left running, and no spec pickle is left anywhere
+    from dedp_sumo.replay.pool import SPEC_DIR_PREFIX, SPEC_FILE
+    from dedp_sumo.replay.worker import PARENT_ENV
+
+    assert not [p for p in (tmp_path / "rep").rglob("*") if p.name == SPEC_FILE]
+    mine = f"{PARENT_ENV}={os.getpid()}".encode()
     for proc in Path("/proc").iterdir():
         if proc.name.isdigit():
             try:
-                assert spec not in (proc / "cmdline").read_bytes().decode(errors="replace")
+                cmd = (proc / "cmdline").read_bytes().decode(errors="replace")
+                if SPEC_DIR_PREFIX in cmd:
+                    assert mine not in (proc / "environ").read_bytes().split(b"\0"), cmd
             except OSError:
                 pass
 

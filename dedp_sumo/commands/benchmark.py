@@ -42,6 +42,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 import torch
 
+from dedp_sumo import tensorfile
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError, InputError, ModelFormatError
 from dedp_sumo.model.core import Model
@@ -227,10 +228,8 @@ def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run
         written.append("routes.rou.xml")
     doc = {"format": POLICY_FORMAT, "version": POLICY_VERSION, "config": {"controls": list(controls), "policy": name},
            "model_file": model_file, "model_summary": model.summary(), "policy_kind": name, "state_dict": {},
-           "tables": {k: (torch.as_tensor(np.asarray(v)) if isinstance(v, np.ndarray) else v) for k, v in tables.items()},
-           "epochs": (history[-1]["epoch"] if history else 0), "value": value}
-    with atomic_write(run_dir / "policy.pt", "wb") as fh:
-        torch.save(doc, fh)
+           "tables": tables, "epochs": (history[-1]["epoch"] if history else 0), "value": value}
+    tensorfile.save(run_dir / "policy.pt", doc)
     written.append("policy.pt")
     if history:
         write_training_csv(run_dir / "training.csv", history)

@@ -19,10 +19,10 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-import torch
 
+from dedp_sumo import tensorfile
 from dedp_sumo.atomic import atomic_write
-from dedp_sumo.errors import ConfigError, ModelFormatError
+from dedp_sumo.errors import ConfigError
 from dedp_sumo.model.io import load_model
 from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, saved_config
 from dedp_sumo.optim.export import policy_tables, save_policy, write_prediction_csv, write_training_csv
@@ -44,18 +44,14 @@ class OptimizeResult:
 def _save_checkpoint(run_dir: Path, opt: EPOptimizer, model_file: str) -> None:
     state = opt.state_dict()
     state["model_file"] = model_file
-    with atomic_write(run_dir / CHECKPOINT, "wb") as fh:
-        torch.save(state, fh)
+    tensorfile.save(run_dir / CHECKPOINT, state)
 
 
 def _load_checkpoint(run_dir: Path) -> dict:
     p = run_dir / CHECKPOINT
     if not p.is_file():
         raise ConfigError(f"{p}: no checkpoint to resume; run without --resume first")
-    try:
-        return torch.load(p, map_location="cpu", weights_only=False)
-    except Exception as e:
-        raise ModelFormatError(f"{p}: damaged checkpoint ({type(e).__name__}); delete it and rerun without --resume") from None
+    return tensorfile.load(p, what="checkpoint", fix="delete it and rerun without --resume")
 
 
 def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume: bool = False, progress: bool = True,

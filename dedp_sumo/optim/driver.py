@@ -395,7 +395,7 @@ class EPOptimizer:
             "opt": self.opt.state_dict() if self.opt else None,
             "refresh_snapshot": self.refresh_snapshot,
             "cycle_search": self.cycle_search,
-            "rng": {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "python": random.getstate()},
+            "rng": {"torch": torch.get_rng_state(), "numpy": _numpy_rng_state(), "python": random.getstate()},
             "config": asdict(self.config),
         }
 
@@ -415,7 +415,8 @@ class EPOptimizer:
             self.refresh_messages()
             self.policy.load_state_dict(current)
         torch.set_rng_state(state["rng"]["torch"])
-        np.random.set_state(state["rng"]["numpy"])
+        name, keys, *rest = state["rng"]["numpy"]
+        np.random.set_state((name, np.asarray(keys, dtype=np.uint32), *rest))
         random.setstate(state["rng"]["python"])
 
     def run(self, on_epoch: Callable[["EPOptimizer"], None] | None = None) -> None:
@@ -427,3 +428,10 @@ class EPOptimizer:
                 on_epoch(self)
             if cfg.epochs is None and self.converged():
                 break
+
+
+def _numpy_rng_state() -> tuple:
+    """numpy's global generator state with its key as int64 (a tensor type every
+    torch 2.x stores), so that a checkpoint holds tensors and plain data only."""
+    name, keys, *rest = np.random.get_state()
+    return (name, np.asarray(keys, dtype=np.int64), *rest)

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from dedp_sumo import tensorfile
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ModelFormatError
 
@@ -55,7 +56,7 @@ def policy_tables(opt, traj=None) -> dict:
 
 
 def save_policy(path: Path, opt, tables: dict, model_file: str) -> None:
-    doc = {
+    tensorfile.save(path, {
         "format": POLICY_FORMAT,
         "version": POLICY_VERSION,
         "config": asdict(opt.config),
@@ -63,12 +64,10 @@ def save_policy(path: Path, opt, tables: dict, model_file: str) -> None:
         "model_summary": opt.model.summary(),
         "policy_kind": opt.config.policy,
         "state_dict": {k: v.cpu() for k, v in opt.policy.state_dict().items()},
-        "tables": {k: (torch.as_tensor(v) if isinstance(v, np.ndarray) else v) for k, v in tables.items()},
+        "tables": tables,
         "epochs": opt.epoch_index,
         "value": opt.history[-1]["value"] if opt.history else None,
-    }
-    with atomic_write(path, "wb") as fh:
-        torch.save(doc, fh)
+    })
 
 
 def write_training_csv(path: Path, history: list[dict]) -> None:
@@ -93,12 +92,7 @@ def write_prediction_csv(path: Path, model, mean: np.ndarray) -> None:
 
 def load_policy(path: str | os.PathLike) -> dict:
     p = Path(path)
-    try:
-        doc = torch.load(p, map_location="cpu", weights_only=False)
-    except FileNotFoundError:
-        raise ModelFormatError(f"{p}: file not found; pass the policy.pt of an optimize run") from None
-    except Exception as e:  # torch raises many types for damaged files
-        raise ModelFormatError(f"{p}: not a readable policy file ({type(e).__name__}); rerun optimize") from None
+    doc = tensorfile.load(p, what="policy file", fix="rerun optimize")
     if not isinstance(doc, dict) or doc.get("format") != POLICY_FORMAT:
         raise ModelFormatError(f"{p}: not a dedp-sumo policy file; pass the policy.pt of an optimize run")
     if doc.get("version") != POLICY_VERSION:

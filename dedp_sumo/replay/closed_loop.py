@@ -152,6 +152,9 @@ def prepare(run_info, scenario: Scenario, work_dir: Path) -> ReplayPlan:
     policy = run_info.output("policy.pt")
     if policy is None:
         raise ConfigError(f"{run_info.run_dir}: no policy.pt; --closed-loop needs the policy file of an optimize run")
+    from dedp_sumo.optim.export import load_policy
+
+    load_policy(policy)  # a damaged or refused file ends validate here, not in every worker
     model = run_info.model
     own = bool(model.departures) and bool(model.agents) and scenario.has_plans
     route_files = None

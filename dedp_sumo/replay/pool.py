@@ -27,20 +27,24 @@ from __future__ import annotations
 import json
 import os
 import pickle
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
-from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.replay.plan import RunResult, RunSpec
 from dedp_sumo.replay.worker import PARENT_ENV
 
 SPEC_FILE = "spec.pkl"
+#: the prefix of the private folder (mode 0700) that holds one worker's spec pickle:
+#: the tool writes it and its own worker reads it; it never lies in a RUN_DIR or REPORT_DIR
+SPEC_DIR_PREFIX = "dedp-sumo-spec-"
 LOG_FILE = "worker.log"
 POLL_S = 0.05
 
@@ -70,19 +74,30 @@ class _Running:
     proc: subprocess.Popen
     started: float
     log: object
+    spec_dir: Path
 
 
 def launch(spec: RunSpec, extra_env: Mapping[str, str] | None = None) -> _Running:
     out = Path(spec.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     (out / "metrics.json").unlink(missing_ok=True)
-    with atomic_write(out / SPEC_FILE, "wb") as fh:
-        pickle.dump(spec, fh)
-    log = open(out / LOG_FILE, "wb")
-    proc = subprocess.Popen([sys.executable, "-m", "dedp_sumo.replay.worker", str(out / SPEC_FILE)], stdout=log,
-                            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
-                            env={**_env(), **(extra_env or {})})
-    return _Running(spec, proc, time.monotonic(), log)
+    spec_dir = Path(tempfile.mkdtemp(prefix=SPEC_DIR_PREFIX))
+    try:
+        with open(spec_dir / SPEC_FILE, "wb") as fh:
+            pickle.dump(spec, fh)
+        log = open(out / LOG_FILE, "wb")
+        proc = subprocess.Popen([sys.executable, "-m", "dedp_sumo.replay.worker", str(spec_dir / SPEC_FILE)], stdout=log,
+                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
+                                env={**_env(), **(extra_env or {})})
+    except BaseException:
+        shutil.rmtree(spec_dir, ignore_errors=True)
+        raise
+    return _Running(spec, proc, time.monotonic(), log, spec_dir)
+
+
+def _close(run: _Running) -> None:
+    run.log.close()
+    shutil.rmtree(run.spec_dir, ignore_errors=True)
 
 
 def _kill_group(proc: subprocess.Popen) -> None:
@@ -116,7 +131,7 @@ def finish(run: _Running, timed_out: bool = False) -> RunResult:
     """The result of a finished (or, with ``timed_out``, just killed) run."""
     spec, out = run.spec, Path(run.spec.out_dir)
     wall = time.monotonic() - run.started
-    run.log.close()
+    _close(run)
     rc = run.proc.returncode
     if timed_out:
         return RunResult(spec.plan.policy, spec.seed, False, f"timeout after {spec.timeout_s:g} s", wall_s=wall)
@@ -142,7 +157,7 @@ def execute(spec: RunSpec, extra_env: Mapping[str, str] | None = None) -> RunRes
         return finish(r, timed_out=True)
     except BaseException:
         _kill_group(r.proc)
-        r.log.close()
+        _close(r)
         raise
     return finish(r)
 
@@ -183,7 +198,7 @@ def run_local(specs: Sequence[RunSpec], workers: int, progress: bool = True, add
     finally:
         for r in running.values():  # Ctrl-C: leave no SUMO behind
             _kill_group(r.proc)
-            r.log.close()
+            _close(r)
         bar.close()
     return [r for r in results if r is not None]
 

@@ -71,7 +71,7 @@ def _first_line(text: str) -> str:
 def run_on_node(spec: RunSpec, model: Any, token: str) -> tuple[RunResult, dict[str, bytes]]:
     """The body of one Ray task: (the run's result, its output files when this node
     does not share the driver's filesystem, else {})."""
-    from dedp_sumo.replay.pool import SPEC_FILE, execute
+    from dedp_sumo.replay.pool import execute
 
     env = {BACKEND_ENV: "ray"}
     spec = replace(spec, model=model)
@@ -95,7 +95,7 @@ def run_on_node(spec: RunSpec, model: Any, token: str) -> tuple[RunResult, dict[
     # the driver's REPORT_DIR is not here: run in a folder of this node and send the files back
     with tempfile.TemporaryDirectory(prefix="dedp-sumo-run-") as tmp:
         res = execute(replace(spec, out_dir=Path(tmp)), env)
-        files = {p.name: p.read_bytes() for p in sorted(Path(tmp).iterdir()) if p.is_file() and p.name != SPEC_FILE}
+        files = {p.name: p.read_bytes() for p in sorted(Path(tmp).iterdir()) if p.is_file()}
     return res, files
 
 

@@ -28,7 +28,7 @@ import numpy as np
 
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.baselines.max_pressure import MaxPressureController, MaxPressureSpec
-from dedp_sumo.errors import ConfigError
+from dedp_sumo.errors import ConfigError, ModelFormatError
 from dedp_sumo.replay.plan import ReplayPlan, Scenario
 
 POLICY_NAME = "dedp_value"
@@ -48,14 +48,21 @@ class MarginalCosts:
 
     def save(self, path: Path) -> None:
         with atomic_write(path, "wb") as fh:
-            np.savez_compressed(fh, cost=self.cost, edges=np.array(self.edges, dtype=object), begin_s=self.begin_s,
+            np.savez_compressed(fh, cost=self.cost, edges=np.array(self.edges, dtype=str), begin_s=self.begin_s,
                                 step_s=self.step_s, sample_factor=self.sample_factor)
 
     @classmethod
     def load(cls, path: Path) -> "MarginalCosts":
-        with np.load(path, allow_pickle=True) as z:
-            return cls(float(z["begin_s"]), float(z["step_s"]), tuple(str(e) for e in z["edges"]), z["cost"],
-                       float(z["sample_factor"]))
+        # no pickles: the ids are a unicode array, so a crafted object array is refused
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                return cls(float(z["begin_s"]), float(z["step_s"]), tuple(str(e) for e in z["edges"]), z["cost"],
+                           float(z["sample_factor"]))
+        except FileNotFoundError:
+            raise ModelFormatError(f"{path}: file not found; rerun validate --closed-loop to recompute it") from None
+        except Exception as e:  # a refused object array raises ValueError; damage, others
+            raise ModelFormatError(f"{path}: not a readable marginal-cost file ({type(e).__name__}); "
+                                   "use only files dedp-sumo wrote, or delete it and rerun validate --closed-loop") from None
 
     def at(self, step: int, link: int, k: float) -> float:
         row = self.cost[min(max(step, 0), len(self.cost) - 1), link]
