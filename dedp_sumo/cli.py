@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
+from dedp_sumo import clock
 from dedp_sumo.errors import DedpError
 
 
@@ -42,12 +43,10 @@ class _VersionAction(argparse.Action):
 
 def _time(s: str) -> float:
     """Seconds, or MATSim/SUMO clock time HH:MM[:SS]."""
-    if ":" in s:
-        parts = [float(x) for x in s.split(":")]
-        while len(parts) < 3:
-            parts.append(0.0)
-        return parts[0] * 3600 + parts[1] * 60 + parts[2]
-    return float(s)
+    try:
+        return clock.seconds(s)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{s!r} is not seconds or HH:MM[:SS]") from None
 
 
 def _step(s: str) -> float | str:

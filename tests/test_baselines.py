@@ -19,7 +19,7 @@ import pytest
 
 from conftest import REPO, netconvert_plain, sumo_env
 from dedp_sumo.baselines import sumo_tools
-from dedp_sumo.baselines.max_pressure import MaxPressureSpec, Movement, choose_phase, clearance, phase_pressure
+from dedp_sumo.replay.max_pressure import MaxPressureSpec, Movement, choose_phase, clearance, phase_pressure
 from dedp_sumo.baselines.registry import make_plan
 from dedp_sumo.baselines.routes import prepare_due, prepare_shortest_path
 from dedp_sumo.baselines.signals import read_programs

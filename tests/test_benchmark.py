@@ -3,12 +3,13 @@ the replay RUN_DIRs, seeding, and scenario folders."""
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import pytest
 
 from dedp_sumo.cli import main
-from dedp_sumo.baselines.common import convergence_epoch
+from dedp_sumo.learners.common import convergence_epoch
 from dedp_sumo.commands.benchmark import METHODS, location_groups, resolve_scenario
 from dedp_sumo.importers import safexml
 from dedp_sumo.model.io import save_model
@@ -84,6 +85,14 @@ def test_unknown_method_is_a_config_error(tmp_path, capsys):
     save_model(signal_model(n_a=3, n_b=2, steps=5), model_file)
     assert main(["benchmark", str(model_file), "--methods", "ep,sarsa", "-o", str(tmp_path / "o")]) == 2
     assert "ConfigError" in capsys.readouterr().err
+
+
+def test_ac_without_the_rl_extra_is_a_config_error_naming_it(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "stable_baselines3", None)  # import -> ImportError
+    assert main(["benchmark", str(tmp_path / "m.json"), "--methods", "ep,ac", "--no-progress", "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err.startswith("ConfigError: --methods ac: needs stable_baselines3") and "dedp-sumo[rl]" in err
+    assert not (tmp_path / "o").exists()
 
 
 def test_scenario_folder_is_imported_as_its_readme_says(tmp_path):

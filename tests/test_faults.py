@@ -115,7 +115,7 @@ def ray_head(tmp_path_factory):
 
 def _faulty_plans():
     from dedp_sumo.replay.plan import ReplayPlan
-    from dedp_sumo.replay.worker import HangAt, KillAt
+    from dedp_sumo.replay.faults import HangAt, KillAt
 
     return (ReplayPlan("killed", controller=KillAt(100.0, interval_s=20.0)),
             ReplayPlan("hung", controller=HangAt(100.0, interval_s=20.0)))

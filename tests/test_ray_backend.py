@@ -33,8 +33,8 @@ def chain(tmp_path_factory, sumo_home) -> Scenario:
 
 
 def _batch(sc: Scenario, root: Path) -> list[RunSpec]:
-    from dedp_sumo.replay.ray_backend import KillRayWorkerAt
-    from dedp_sumo.replay.worker import KillAt
+    from dedp_sumo.replay.faults import KillRayWorkerAt
+    from dedp_sumo.replay.faults import KillAt
 
     plans = [(ReplayPlan("original"), s) for s in (1, 2, 3)] + [
         (ReplayPlan("killed", controller=KillAt(100.0, interval_s=20.0)), 1),
@@ -79,7 +79,7 @@ def _strip(m: dict) -> dict:
 
 @pytest.mark.slow
 def test_ray_results_equal_the_local_pool_and_faults_are_reported_alike(chain, tmp_path):
-    from dedp_sumo.replay.pool import run_all
+    from dedp_sumo.replay.backends import run_all
 
     assert not ray.is_initialized()
     before = _ray_pids()
@@ -117,7 +117,7 @@ def test_ray_results_equal_the_local_pool_and_faults_are_reported_alike(chain, t
 
     # nothing left running: no SUMO worker, no Ray process of this session
     from dedp_sumo.replay.pool import SPEC_DIR_PREFIX
-    from dedp_sumo.replay.ray_backend import BACKEND_ENV
+    from dedp_sumo.replay.worker import BACKEND_ENV
 
     assert not _alive(SPEC_DIR_PREFIX, env=f"{BACKEND_ENV}=ray")
     deadline = time.monotonic() + 20

@@ -18,7 +18,7 @@ import math
 import pytest
 import torch
 
-from dedp_sumo.baselines.common import ActionPolicy, Evaluator, PolicyNet, n_linear_layers, train
+from dedp_sumo.learners.common import ActionPolicy, Evaluator, PolicyNet, n_linear_layers, train
 from dedp_sumo.env import DedpTask
 
 from models import parallel_routes_model, signal_model
@@ -69,7 +69,7 @@ def check_learned(method, routes, epochs: int):
 
 
 def test_pg_learns_the_parallel_routes_split(routes):
-    from dedp_sumo.baselines.pg import PG, PGConfig
+    from dedp_sumo.learners.pg import PG, PGConfig
 
     pg = PG(routes[0], PGConfig(runs=32), seed=0)
     assert n_linear_layers(pg.net) == 4  # the paper's PG network
@@ -77,7 +77,7 @@ def test_pg_learns_the_parallel_routes_split(routes):
 
 
 def test_ac_learns_the_parallel_routes_split(routes):
-    from dedp_sumo.baselines.ac import AC, ACConfig
+    from dedp_sumo.learners.ac import AC, ACConfig
 
     # the tiny problem needs more updates per step than SynthTown's default
     ac = AC(routes[0], ACConfig(n_envs=8, train_freq=1, gradient_steps=4, noise_sigma=0.2), seed=0)
@@ -86,7 +86,7 @@ def test_ac_learns_the_parallel_routes_split(routes):
 
 
 def test_gps_learns_the_parallel_routes_split(routes):
-    from dedp_sumo.baselines.gps import GPS
+    from dedp_sumo.learners.gps import GPS
 
     gps = GPS(routes[0], seed=0)
     assert n_linear_layers(gps.net) == 5  # the paper's GPS network
@@ -99,7 +99,7 @@ def test_fluid_cost_gradient_matches_finite_differences():
     and signal controls (every control path), at random controls; central
     differences with h = 1e-6 in float64 have error ~1e-9 here (smooth away from the
     min() kinks, which random controls avoid)."""
-    from dedp_sumo.baselines.gps import FluidModel, cost_gradient
+    from dedp_sumo.learners.gps import FluidModel, cost_gradient
 
     task = DedpTask(signal_model(n_a=12, n_b=6, steps=15), action_mode="residual", dtype=torch.float64)
     net = PolicyNet(task.obs_dim, task.act_dim, layers=3, dtype=torch.float64)
@@ -136,7 +136,7 @@ def test_ilqr_reduces_the_fluid_cost_to_the_known_optimum():
     within 10% of the initial gap to the fluid cost of the optimal constant split 2/3
     (the fluid model has the same optimum: both queues must empty together), and the
     fluid flows end up split near 2/3."""
-    from dedp_sumo.baselines.gps import FluidModel, ilqr_step
+    from dedp_sumo.learners.gps import FluidModel, ilqr_step
     from dedp_sumo.simulate.dynamics import event_rates
 
     task = DedpTask(parallel_routes_model(n_agents=60, cap_fast=0.2, cap_slow=0.1, steps=40, step_s=15.0),

@@ -163,7 +163,7 @@ def test_faults_are_reported_and_the_rest_completes(st_run, tmp_path):
     """A worker killed mid-run, one that hangs and one whose SUMO fails are failed runs
     with their reasons; original and dedp still complete and the report is written."""
     from dedp_sumo.commands.validate import validate
-    from dedp_sumo.replay.worker import HangAt, KillAt
+    from dedp_sumo.replay.faults import HangAt, KillAt
 
     extra = (
         ReplayPlan("killed", controller=KillAt(6 * 3600.0)),
@@ -228,7 +228,7 @@ def tiny(tmp_path_factory, sumo_home):
 
 
 def test_delay_of_a_vehicle_never_inserted(tiny, tmp_path):
-    from dedp_sumo.replay.pool import run_all
+    from dedp_sumo.replay.backends import run_all
 
     [r] = run_all([RunSpec(tiny, ReplayPlan("original"), 1, tmp_path / "r")], workers=1, progress=False)
     assert r.ok, r.reason
@@ -244,7 +244,7 @@ def test_delay_of_a_vehicle_never_inserted(tiny, tmp_path):
 
 
 def test_results_do_not_depend_on_workers_or_order(tiny, tmp_path):
-    from dedp_sumo.replay.pool import run_all
+    from dedp_sumo.replay.backends import run_all
 
     specs = [RunSpec(tiny, ReplayPlan("original"), s, tmp_path / f"a{s}") for s in (1, 2, 3)]
     a = run_all(specs, workers=1, progress=False)

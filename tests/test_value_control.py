@@ -73,7 +73,7 @@ class _FakeTraci:
 
 
 def test_the_controller_serves_what_the_value_says_is_worth_most():
-    from dedp_sumo.baselines.max_pressure import Movement, _Signal
+    from dedp_sumo.replay.max_pressure import Movement, _Signal
     from dedp_sumo.replay.plan import Scenario
     from dedp_sumo.replay.value_control import MarginalCosts, ValueControlSpec, ValueController
 

@@ -151,8 +151,8 @@ def fault_plan(n_runs: int, share: float, seed: int, ray: bool) -> list[tuple[st
 
 def _plans(faults, marks: Path):
     from dedp_sumo.replay.plan import ReplayPlan
-    from dedp_sumo.replay.ray_backend import KillRayWorkerAt
-    from dedp_sumo.replay.worker import HangAt, KillAt
+    from dedp_sumo.replay.faults import KillRayWorkerAt
+    from dedp_sumo.replay.faults import HangAt, KillAt
 
     plans = []
     for name, kind, p in faults:

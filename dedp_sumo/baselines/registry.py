@@ -9,9 +9,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable
 
-from dedp_sumo.baselines.max_pressure import prepare_max_pressure
 from dedp_sumo.baselines.routes import prepare_due, prepare_shortest_path
-from dedp_sumo.baselines.signals import prepare_actuated, prepare_delay_based, prepare_webster
+from dedp_sumo.baselines.signals import prepare_actuated, prepare_delay_based, prepare_max_pressure, prepare_webster
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.replay.plan import ReplayPlan, Scenario
 

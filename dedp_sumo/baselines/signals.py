@@ -24,6 +24,7 @@ from xml.sax.saxutils import quoteattr
 
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import SignalProgramError, SimulationError
+from dedp_sumo.replay.max_pressure import MaxPressureSpec
 from dedp_sumo.replay.plan import ReplayPlan, Scenario
 from dedp_sumo.baselines import sumo_tools
 
@@ -288,3 +289,11 @@ def _write_webster(programs: dict[str, Program], pid: str, adapted: dict[str, li
             "cycle_min": _fmt(min(cycles)) if cycles else "-", "cycle_max": _fmt(max(cycles)) if cycles else "-",
             "orig_cycle_min": _fmt(min(orig_cycles)) if orig_cycles else "-",
             "orig_cycle_max": _fmt(max(orig_cycles)) if orig_cycles else "-"}
+
+
+def prepare_max_pressure(scenario: Scenario, work_dir: Path | None = None, spec: MaxPressureSpec | None = None) -> ReplayPlan:
+    if not read_programs(scenario):
+        raise SignalProgramError(f"{scenario.net_file}: the scenario has no traffic-light programs; "
+                                 f"the max_pressure baseline needs signals (drop it from --baselines)")
+    spec = spec or MaxPressureSpec()
+    return ReplayPlan("max_pressure", controller=spec, notes=spec.describe())

@@ -4,7 +4,7 @@ PG, AC and GPS baselines on one model and one reward.
 Every method learns on the same DEDP (the model file, or a bundled scenario folder
 imported as its README says) and is scored the same way: the **value** is the Monte
 Carlo mean total reward per episode of the learned deterministic policy under the
-stochastic sampler of the DEDP (:class:`dedp_sumo.baselines.common.Evaluator`), on
+stochastic sampler of the DEDP (:class:`dedp_sumo.learners.common.Evaluator`), on
 common random numbers.  During training each method is evaluated every
 ``eval_every`` epochs on ``eval_runs`` runs (the curves and the epochs to converge);
 after training on ``final_runs`` fresh runs (``trpe``).  The EP forward pass's
@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import importlib
 import json
 import re
 import sys
@@ -50,10 +51,18 @@ from dedp_sumo.model.io import load_model
 from dedp_sumo.commands.validate import DEFAULT_TIMEOUT_S
 
 if TYPE_CHECKING:  # the learners (stable-baselines3, gymnasium) load only when a benchmark runs
-    from dedp_sumo.baselines.common import TrainResult
-    from dedp_sumo.env import DedpTask
+    from dedp_sumo.learners.common import TrainResult
+    from dedp_sumo.learners.task import DedpTask
 
 METHODS = ("ep", "pg", "ac", "gps")
+
+
+def _importable(module: str) -> bool:
+    try:
+        importlib.import_module(module)
+    except ImportError:
+        return False
+    return True
 LABELS = {"ep": "EP (this tool)", "pg": "PG (REINFORCE)", "ac": "AC (DDPG)", "gps": "GPS (iLQR + NN)"}
 
 
@@ -73,6 +82,11 @@ class BenchmarkConfig:
         bad = [m for m in self.methods if m not in METHODS]
         if bad or not self.methods:
             raise ConfigError(f"--methods {','.join(self.methods)}: choose from {','.join(METHODS)}")
+        if "ac" in self.methods:
+            missing = [m for m in ("stable_baselines3", "gymnasium") if not _importable(m)]
+            if missing:
+                raise ConfigError(f"--methods ac: needs {' and '.join(missing)}; install the extra (pip install 'dedp-sumo[rl]') "
+                                  "or leave ac out of --methods")
         if self.seeds < 1 or self.epochs < 1:
             raise ConfigError("--seeds and --epochs must be at least 1")
         if self.eval_runs < 2 or self.final_runs < 2:
@@ -190,14 +204,14 @@ def make_method(name: str, model: Model, task: DedpTask, seed: int):
     if name == "ep":
         return EPMethod(model, task.control_kinds, seed)
     if name == "pg":
-        from dedp_sumo.baselines.pg import PG
+        from dedp_sumo.learners.pg import PG
 
         return PG(task, seed=seed)
     if name == "ac":
-        from dedp_sumo.baselines.ac import AC
+        from dedp_sumo.learners.ac import AC
 
         return AC(task, seed=seed)
-    from dedp_sumo.baselines.gps import GPS
+    from dedp_sumo.learners.gps import GPS
 
     return GPS(task, seed=seed)
 
@@ -244,7 +258,7 @@ def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run
 
 
 def _replay(method, name: str, model: Model, model_file: str, task: DedpTask, sample, run_dir: Path, tr: TrainResult, mean_counts) -> None:
-    from dedp_sumo.baselines.common import sampled_tables
+    from dedp_sumo.learners.common import sampled_tables
 
     if name == "ep":
         from dedp_sumo.commands.optimize import write_outputs
@@ -332,7 +346,7 @@ def sumo_scores(replay_dirs: dict[str, Path], report_dir: Path, sumo: SumoScorin
 def _run_one(model: Model, model_file: str, task: DedpTask, config: BenchmarkConfig, name: str, seed: int, out_dir: Path,
              tick: Callable[[TrainResult, int], None] | None = None) -> MethodRun:
     """Train, evaluate and (seed 0) write the replay RUN_DIR of one method and seed."""
-    from dedp_sumo.baselines.common import Evaluator, seed_all, train
+    from dedp_sumo.learners.common import Evaluator, seed_all, train
 
     seed_all(seed)
     method = make_method(name, model, task, seed)
@@ -351,7 +365,7 @@ def _run_one(model: Model, model_file: str, task: DedpTask, config: BenchmarkCon
 
 
 def _worker(model_file: str, config: BenchmarkConfig, name: str, seed: int, out_dir: str, ticks=None) -> MethodRun:
-    from dedp_sumo.env import DedpTask
+    from dedp_sumo.learners.task import DedpTask
 
     torch.set_num_threads(1)
     model = load_model(model_file)
@@ -384,14 +398,14 @@ def benchmark(scenario: Path, out_dir: Path, config: BenchmarkConfig = Benchmark
     model, model_file = resolve_scenario(scenario, out_dir, sample_factor)
     if sumo is not None:  # fail now, not after hours of training, when SUMO cannot replay the model
         check_replayable(model, Path(model_file), sumo)
-    from dedp_sumo.env import DedpTask
+    from dedp_sumo.learners.task import DedpTask
 
     torch.set_num_threads(1)  # small tensors: threads only contend (see conftest / Engine)
     task = DedpTask(model, config.controls, action_mode="residual")
     from tqdm.auto import tqdm
 
     if "gps" in config.methods:  # fail before hours of the other methods, not after
-        from dedp_sumo.baselines.gps import GPSConfig, check_size
+        from dedp_sumo.learners.gps import GPSConfig, check_size
 
         check_size(task, GPSConfig())
     pairs = [(name, seed) for name in config.methods for seed in range(config.seeds)]
@@ -441,7 +455,7 @@ def benchmark(scenario: Path, out_dir: Path, config: BenchmarkConfig = Benchmark
 
 def _table(model: Model, model_file: str, config: BenchmarkConfig, task: DedpTask, runs: dict[str, list[MethodRun]],
            sumo_doc: dict | None) -> dict:
-    from dedp_sumo.baselines.common import CONVERGENCE
+    from dedp_sumo.learners.common import CONVERGENCE
 
     pop = max(task.population, 1.0)
     methods = {}

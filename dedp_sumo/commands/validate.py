@@ -126,11 +126,11 @@ def validate(
 
     ``end_s`` shortens the simulation (quick checks); ``extra_plans`` adds plans
     (e.g. other methods' outputs, or fault injection) replayed like the others;
-    ``backend``/``ray_address``: see :func:`dedp_sumo.replay.pool.run_all`."""
+    ``backend``/``ray_address``: see :func:`dedp_sumo.replay.backends.run_all`."""
     from dedp_sumo.baselines.registry import BASELINES, make_plan
     from dedp_sumo.replay import report as rep
     from dedp_sumo.replay.fidelity import fidelity, read_prediction
-    from dedp_sumo.replay.pool import run_all
+    from dedp_sumo.replay.backends import run_all
     from dedp_sumo.replay.scenario import load_run, scenario_for_model
 
     if runs < 1:

@@ -33,6 +33,7 @@ from pathlib import Path
 from typing import Iterable, Iterator
 from xml.etree.ElementTree import Element
 
+from dedp_sumo import clock
 from dedp_sumo.errors import ConfigError, DemandError, InputError, NetworkImportError, XMLFormatError
 from dedp_sumo.importers import safexml
 from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model
@@ -51,24 +52,9 @@ def parse_time(text: str | None) -> float | None:
 
     Raises ``ValueError`` on anything else (callers turn it into a one-line error).
     """
-    if text is None:
+    if text is None or text.strip().lower() in ("", "undefined", "null", "none"):
         return None
-    s = text.strip()
-    if not s or s.lower() in ("undefined", "null", "none"):
-        return None
-    if ":" in s:
-        parts = s.split(":")
-        if len(parts) not in (2, 3):
-            raise ValueError(s)
-        h, m = float(parts[0]), float(parts[1])
-        sec = float(parts[2]) if len(parts) == 3 else 0.0
-        sign = -1.0 if s.startswith("-") else 1.0
-        v = sign * (abs(h) * 3600.0 + m * 60.0 + sec)
-    else:
-        v = float(s)
-    if not math.isfinite(v):
-        raise ValueError(s)
-    return v
+    return clock.seconds(text)
 
 
 def _time_attr(el: Element, name: str, err: type[Exception], where: str) -> float | None:

@@ -62,6 +62,7 @@ from pathlib import Path
 from typing import Iterator, Sequence
 from xml.etree.ElementTree import Element
 
+from dedp_sumo import clock
 from dedp_sumo.errors import ConfigError, DemandError, InputError, NetworkImportError, SignalProgramError
 from dedp_sumo.importers.safexml import is_file, iter_elements
 from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model
@@ -94,23 +95,10 @@ _PLACE_ATTRS = ("busStop", "trainStop", "containerStop", "chargingStation", "par
 
 def parse_time(value: str, context: str) -> float:
     """SUMO time: seconds, ``HH:MM:SS`` or ``D:HH:MM:SS`` (fields may be fractional)."""
-    s = value.strip()
     try:
-        if ":" in s:
-            parts = [float(x) for x in s.split(":")]
-            if len(parts) == 3:
-                t = parts[0] * 3600 + parts[1] * 60 + parts[2]
-            elif len(parts) == 4:
-                t = parts[0] * 86400 + parts[1] * 3600 + parts[2] * 60 + parts[3]
-            else:
-                raise ValueError(s)
-        else:
-            t = float(s)
+        return clock.seconds(value)
     except ValueError:
         raise InputError(f"{context}: '{value}' is not a time (seconds or HH:MM:SS); fix the value") from None
-    if not math.isfinite(t):
-        raise InputError(f"{context}: '{value}' is not a finite time; fix the value")
-    return t
 
 
 #: documents whose root is itself one element (SUMO accepts e.g. a bare <tlLogic> file)
@@ -155,8 +143,9 @@ def link_id(edge: str) -> str:
 # --------------------------------------------------------------------------- scenario files
 
 @dataclass
-class Scenario:
-    """The files of a SUMO scenario, resolved to existing paths."""
+class SumoConfig:
+    """The files a ``.sumocfg`` (or a net with ``--routes``) names, resolved to existing
+    paths; :class:`dedp_sumo.replay.plan.Scenario` is the runnable scenario built from it."""
 
     config: Path | None
     net: Path
@@ -171,7 +160,7 @@ _CFG_OPTIONS = {"net-file": "net-file", "n": "net-file", "route-files": "route-f
                 "end": "end", "e": "end"}
 
 
-def read_sumocfg(cfg: Path) -> Scenario:
+def read_sumocfg(cfg: Path) -> SumoConfig:
     """The net, route and additional files and begin/end that ``cfg`` names."""
     cfg = Path(cfg)
     found: dict[str, str] = {}
@@ -199,7 +188,7 @@ def read_sumocfg(cfg: Path) -> Scenario:
 
     if not found.get("net-file"):
         raise InputError(f"{cfg} <net-file>: the configuration names no network; add <net-file value=\"...\"/>")
-    return Scenario(
+    return SumoConfig(
         config=cfg,
         net=resolve("net-file", found["net-file"]),
         route_files=[resolve("route-files", v) for v in _split_list(found.get("route-files", ""))],
@@ -908,7 +897,7 @@ class _DemandReader:
 
 # --------------------------------------------------------------------------- entry point
 
-def resolve_scenario(source: Path, routes: Sequence[Path] = ()) -> Scenario:
+def resolve_scenario(source: Path, routes: Sequence[Path] = ()) -> SumoConfig:
     """The scenario files for ``source`` (a .sumocfg or a .net.xml[.gz]) and ``routes``."""
     source = Path(source)
     tag = next((el.tag for ev, el in iter_elements(source) if ev == "start"), "")
@@ -917,7 +906,7 @@ def resolve_scenario(source: Path, routes: Sequence[Path] = ()) -> Scenario:
         if routes:
             sc.route_files = [Path(r) for r in routes]
     elif tag == "net":
-        sc = Scenario(config=None, net=source, route_files=[Path(r) for r in routes], additional_files=[])
+        sc = SumoConfig(config=None, net=source, route_files=[Path(r) for r in routes], additional_files=[])
     else:
         raise InputError(f"{source} <{tag}>: not a SUMO <net> or configuration; pass a .sumocfg or .net.xml[.gz]")
     for r in sc.route_files:

@@ -17,7 +17,6 @@ from dedp_sumo.model.core import (
     Activity,
     Agent,
     DepartureControl,
-    Diverge,
     Event,
     Leg,
     Location,

@@ -6,7 +6,6 @@ planned to be there and still to leave.
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 

@@ -44,6 +44,7 @@ from xml.etree.ElementTree import tostring
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.importers import safexml
+from dedp_sumo.replay.controller import Controller
 from dedp_sumo.replay.plan import ReplayPlan, Scenario
 
 POLICY_NAME = "dedp_closed_loop"
@@ -194,7 +195,7 @@ class _Veh:
     done: bool = False
 
 
-class ClosedLoopController:
+class ClosedLoopController(Controller):
     def __init__(self, spec: ClosedLoopSpec, scenario: Scenario):
         import torch
 

@@ -13,7 +13,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
+
+if TYPE_CHECKING:
+    from dedp_sumo.replay.controller import Controller
 
 
 @dataclass(frozen=True)
@@ -34,16 +37,6 @@ class Scenario:
     #: the scenario carries activity plans (MATSim-derived): agents get a score
     has_plans: bool = False
     model_file: Path | None = None
-
-
-class Controller(Protocol):
-    """Runs inside the worker; ``traci`` is the ``libsumo`` module (same API as TraCI)."""
-
-    interval_s: float
-
-    def start(self, traci: Any) -> None: ...
-
-    def step(self, traci: Any, time_s: float) -> None: ...
 
 
 class ControllerSpec(Protocol):

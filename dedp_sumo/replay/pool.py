@@ -13,10 +13,9 @@ The other runs go on.  Every run is fixed by its spec (scenario, plan, seed), so
 results do not depend on the number of workers or the order in which runs finish;
 ``run_all`` returns them in the order of ``specs``.
 
-Backends are pluggable (:data:`BACKENDS`): ``local`` is the process pool here, ``ray``
-(:mod:`dedp_sumo.replay.ray_backend`) runs every run as a Ray task that calls
-:func:`execute` (one run, synchronously, same fault handling).  A backend is
-``callable(specs, workers, progress, address=None) -> list[RunResult]``.
+:func:`run_local` is the ``local`` backend of :mod:`dedp_sumo.replay.backends`;
+the ``ray`` one (:mod:`dedp_sumo.replay.ray_backend`) runs every run as a Ray task
+that calls :func:`execute` (one run, synchronously, same fault handling).
 
 A worker dies with the process that launched it
 (:func:`dedp_sumo.replay.worker.die_with_parent`): a validation or Ray worker that is
@@ -35,7 +34,7 @@ import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Mapping, Sequence
+from typing import Mapping, Sequence
 
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.replay.plan import RunResult, RunSpec
@@ -201,26 +200,3 @@ def run_local(specs: Sequence[RunSpec], workers: int, progress: bool = True, add
             _close(r)
         bar.close()
     return [r for r in results if r is not None]
-
-
-def run_ray(specs: Sequence[RunSpec], workers: int, progress: bool = True, address: str | None = None) -> list[RunResult]:
-    from dedp_sumo.replay.ray_backend import run_ray as run  # imports ray, only now
-
-    return run(specs, workers, progress, address=address)
-
-
-#: name -> callable(specs, workers, progress, address=None) -> list[RunResult] (in the order of specs)
-BACKENDS: dict[str, Callable[..., list[RunResult]]] = {"local": run_local, "ray": run_ray}
-
-
-def run_all(specs: Sequence[RunSpec], workers: int, backend: str = "local", progress: bool = True,
-            address: str | None = None) -> list[RunResult]:
-    """``address``: the Ray cluster of ``backend="ray"`` (None: a local one)."""
-    try:
-        fn = BACKENDS[backend]
-    except KeyError:
-        raise ConfigError(f"--backend {backend}: unknown backend; choose from {', '.join(BACKENDS)}") from None
-    outs = [Path(s.out_dir).resolve() for s in specs]
-    if len(set(outs)) != len(outs):
-        raise ConfigError("run specs share an out_dir; give every run its own folder")
-    return fn(list(specs), workers, progress, address=address)

@@ -29,19 +29,18 @@ import os
 import secrets
 import sys
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError
-from dedp_sumo.replay.plan import RunResult, RunSpec, Scenario
+from dedp_sumo.replay.plan import RunResult, RunSpec
+from dedp_sumo.replay.worker import BACKEND_ENV
 
 #: retries of a run whose Ray worker or node was lost (not of a run SUMO failed)
 RETRIES = 2
 INSTALL_HINT = "pip install 'dedp-sumo[ray]'"
-#: in the environment of a worker subprocess that a Ray task started
-BACKEND_ENV = "DEDP_REPLAY_BACKEND"
 #: the driver's token in every run folder: a node that reads it shares the driver's filesystem
 TOKEN_FILE = ".driver-token"
 WAIT_S = 0.5
@@ -253,41 +252,3 @@ def run_ray(specs: Sequence[RunSpec], workers: int, progress: bool = True, addre
             ray.shutdown()
         restore()
     return [r for r in results if r is not None]
-
-
-# --------------------------------------------------------------------------- fault injection
-
-
-@dataclass(frozen=True)
-class KillRayWorkerAt:
-    """Lose the Ray worker that executes this run (SIGKILL, as the OOM killer or a lost
-    node would) once the simulation reaches ``time_s``: the first ``attempts`` attempts
-    (0: every attempt), counted by files in ``marker_dir``.  Outside Ray it does nothing."""
-
-    time_s: float
-    marker_dir: str = ""
-    attempts: int = 0
-    interval_s: float = 60.0
-
-    def make(self, scenario: Scenario) -> "KillRayWorkerAt":
-        return self
-
-    def start(self, traci: Any) -> None:
-        pass
-
-    def step(self, traci: Any, time_s: float) -> None:
-        import signal
-
-        from dedp_sumo.replay.worker import PARENT_ENV
-
-        if time_s < self.time_s or os.environ.get(BACKEND_ENV) != "ray" or not os.environ.get(PARENT_ENV):
-            return
-        if self.attempts:
-            d = Path(self.marker_dir)
-            d.mkdir(parents=True, exist_ok=True)
-            n = len(list(d.glob("attempt*")))
-            (d / f"attempt{n}").touch()
-            if n >= self.attempts:
-                return
-        os.kill(int(os.environ[PARENT_ENV]), signal.SIGKILL)
-        time.sleep(60)  # die_with_parent ends this process with its Ray worker

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from dedp_sumo.atomic import atomic_write
-from dedp_sumo.baselines.max_pressure import MaxPressureController, MaxPressureSpec
+from dedp_sumo.replay.max_pressure import MaxPressureController, MaxPressureSpec
 from dedp_sumo.errors import ConfigError, ModelFormatError
 from dedp_sumo.replay.plan import ReplayPlan, Scenario
 

@@ -43,6 +43,8 @@ from dedp_sumo.replay.plan import RunSpec, Scenario
 EXIT_SIMULATION_ERROR = 3
 #: the pid of the process that launched this worker (the pool, or a Ray worker)
 PARENT_ENV = "DEDP_WORKER_PARENT"
+#: "ray" in the environment of a worker that a Ray task launched
+BACKEND_ENV = "DEDP_REPLAY_BACKEND"
 #: ``--scale`` names the clones of vehicle ``v`` ``v.1``, ``v.2``, ... (SUMO's default suffix)
 SCALE_SUFFIX = "."
 #: simulated seconds between checks whether every vehicle is done
@@ -121,7 +123,7 @@ def run(spec: RunSpec) -> dict:
 
         model = load_model(sc.model_file)
     controller = spec.plan.controller.make(sc) if spec.plan.controller is not None else None
-    if controller is not None and hasattr(controller, "set_seed"):
+    if controller is not None:
         controller.set_seed(spec.seed)
 
     try:
@@ -173,7 +175,7 @@ def run(spec: RunSpec) -> dict:
                 next_ctrl += iv
             if next_chunk <= now + 1e-6:
                 next_chunk += CHUNK_S
-            pending = controller.pending() if controller is not None and hasattr(controller, "pending") else 0
+            pending = controller.pending() if controller is not None else 0
             if traci.simulation.getMinExpectedNumber() == 0 and not pending:
                 early = True
                 break
@@ -183,8 +185,8 @@ def run(spec: RunSpec) -> dict:
         if sampler is not None and early:
             # nobody is left on the road: the remaining link counts are exactly zero
             sampler.counts[sampler.next:, sampler.link_cols] = 0.0
-        if controller is not None and hasattr(controller, "finish"):
-            controller_info = controller.finish(traci) or {}
+        if controller is not None:
+            controller_info = controller.finish(traci)
         end_time = now
     except SimulationError:
         raise
@@ -238,48 +240,6 @@ def _teleports(stats: Path) -> int | None:
         if ev == "end":
             return int(float(el.get("total", 0)))
     return None
-
-
-# --------------------------------------------------------------------------- fault injection
-# Controllers that make a run fail on purpose: the tests and the fault report (issue 6)
-# use them to show that a crashed or hung SUMO run is reported and the others finish.
-
-
-@dataclass(frozen=True)
-class KillAt:
-    """Kill the worker process with ``signum`` once the simulation reaches ``time_s``."""
-
-    time_s: float
-    signum: int = 9
-    interval_s: float = 60.0
-
-    def make(self, scenario: Scenario) -> "KillAt":
-        return self
-
-    def start(self, traci: Any) -> None:
-        pass
-
-    def step(self, traci: Any, time_s: float) -> None:
-        if time_s >= self.time_s:
-            os.kill(os.getpid(), self.signum)
-
-
-@dataclass(frozen=True)
-class HangAt:
-    """Stop making progress (as a deadlocked SUMO would) at ``time_s``."""
-
-    time_s: float
-    interval_s: float = 60.0
-
-    def make(self, scenario: Scenario) -> "HangAt":
-        return self
-
-    def start(self, traci: Any) -> None:
-        pass
-
-    def step(self, traci: Any, time_s: float) -> None:
-        while time_s >= self.time_s:
-            time.sleep(3600)
 
 
 def die_with_parent() -> None:

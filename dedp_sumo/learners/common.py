@@ -1,6 +1,6 @@
 """What the RL baselines share (stable-baselines3 style: the machinery lives here,
-the algorithm modules :mod:`~dedp_sumo.baselines.pg`, :mod:`~dedp_sumo.baselines.ac`
-and :mod:`~dedp_sumo.baselines.gps` stay thin).
+the algorithm modules :mod:`~dedp_sumo.learners.pg`, :mod:`~dedp_sumo.learners.ac`
+and :mod:`~dedp_sumo.learners.gps` stay thin).
 
 * :class:`PolicyNet`: the neural policy ``a = tanh(MLP(features))`` over the
   environment's scaled observation (:meth:`DedpTask.features`), in the residual action
@@ -30,7 +30,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from dedp_sumo.env import DedpTask
+from dedp_sumo.learners.task import DedpTask
 from dedp_sumo.inference.ep import forward_messages
 from dedp_sumo.inference.kernel import StepControls
 from dedp_sumo.optim.policies import mlp

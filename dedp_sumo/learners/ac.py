@@ -1,6 +1,6 @@
 """AC: DDPG (Lillicrap et al. 2016, the paper's actor-critic) from stable-baselines3.
 
-stable-baselines3's ``DDPG`` learns on :class:`~dedp_sumo.baselines.common.DedpVecEnv`
+stable-baselines3's ``DDPG`` learns on :class:`~dedp_sumo.learners.common.DedpVecEnv`
 (the sampler stepping ``n_envs`` runs as one batch; the same dynamics and reward as
 :class:`dedp_sumo.env.DedpEnv` in residual action mode, observations scaled, rewards
 per individual).  Networks as in the paper: an actor of four layers and a critic of
@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from dedp_sumo.baselines.common import ActionPolicy, DedpVecEnv, EPViewPolicy
-from dedp_sumo.env import DedpTask
+from dedp_sumo.learners.common import ActionPolicy, DedpVecEnv, EPViewPolicy
+from dedp_sumo.learners.task import DedpTask
 
 
 @dataclass(frozen=True)

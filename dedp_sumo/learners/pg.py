@@ -1,6 +1,6 @@
 """PG: REINFORCE with a baseline, on trajectories of the stochastic sampler.
 
-The policy is deterministic (a :class:`~dedp_sumo.baselines.common.PolicyNet` of four
+The policy is deterministic (a :class:`~dedp_sumo.learners.common.PolicyNet` of four
 layers, as in the paper), and the randomness that REINFORCE needs is the DEDP's own:
 given the state and the controls, the event counts of a step are multinomial with
 probabilities that depend smoothly on the controls.  So the likelihood-ratio
@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import torch
 
-from dedp_sumo.baselines.common import ActionPolicy, EPViewPolicy, PolicyNet, rollout
-from dedp_sumo.env import DedpTask
+from dedp_sumo.learners.common import ActionPolicy, EPViewPolicy, PolicyNet, rollout
+from dedp_sumo.learners.task import DedpTask
 from dedp_sumo.simulate.dynamics import transition_log_prob
 
 

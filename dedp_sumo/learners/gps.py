@@ -19,7 +19,7 @@ on ``Q_uu`` (Levenberg-Marquardt; ``mu`` adapts) and the forward pass uses a lin
 search on the true cost.  :func:`cost_gradient` is the adjoint gradient that the
 backward pass uses (tests check it against finite differences).
 
-**Supervised policy**: a five-layer :class:`~dedp_sumo.baselines.common.PolicyNet`
+**Supervised policy**: a five-layer :class:`~dedp_sumo.learners.common.PolicyNet`
 (as in the paper) is fit by least squares to the actions of iLQR's local controller
 ``tanh(z_t + K_t (s - s_t))`` on the fluid trajectory and on sampler runs of that
 controller (the GPS trick: the local controller labels the states the real, noisy
@@ -35,8 +35,8 @@ from dataclasses import dataclass
 
 import torch
 
-from dedp_sumo.baselines.common import ActionPolicy, EPViewPolicy, PolicyNet, rollout
-from dedp_sumo.env import DedpTask
+from dedp_sumo.learners.common import ActionPolicy, EPViewPolicy, PolicyNet, rollout
+from dedp_sumo.learners.task import DedpTask
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.simulate.dynamics import event_rates, move_counts
 

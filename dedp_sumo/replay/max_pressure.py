@@ -28,7 +28,8 @@ from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 from dedp_sumo.errors import ConfigError, SignalProgramError
-from dedp_sumo.replay.plan import ReplayPlan, Scenario
+from dedp_sumo.replay.controller import Controller
+from dedp_sumo.replay.plan import Scenario
 
 #: Krauss' default reaction time and a car's length plus minimum gap (m)
 TAU_S = 1.0
@@ -158,7 +159,7 @@ def _is_green(state: str) -> bool:
     return any(c in "Gg" for c in state) and not any(c in "yYu" for c in state)
 
 
-class MaxPressureController:
+class MaxPressureController(Controller):
     def __init__(self, spec: MaxPressureSpec):
         self.spec = spec
         self.interval_s = spec.interval_s
@@ -360,13 +361,3 @@ class _LaneView:
                 rear = min(lane.getLastStepVehicleIDs(l), key=veh.getLanePosition)
                 jam = veh.getSpeed(rear) < 0.1 and veh.getLanePosition(rear) - veh.getLength(rear) < JAM_SPACING_M
         self.jammed[l] = jam
-
-
-def prepare_max_pressure(scenario: Scenario, work_dir: Any = None, spec: MaxPressureSpec | None = None) -> ReplayPlan:
-    from dedp_sumo.baselines.signals import read_programs
-
-    if not read_programs(scenario):
-        raise SignalProgramError(f"{scenario.net_file}: the scenario has no traffic-light programs; "
-                                 f"the max_pressure baseline needs signals (drop it from --baselines)")
-    spec = spec or MaxPressureSpec()
-    return ReplayPlan("max_pressure", controller=spec, notes=spec.describe())
