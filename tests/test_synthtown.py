@@ -193,3 +193,78 @@ def test_lanes_follow_capacity_per_hour_whatever_the_capperiod(tmp_path):
     assert stop.get("lane") in {"b_0", "b_1", "b_2"}
     s = run_sumo(cfg, tmp_path)
     assert (s["Inserted"], s["arrived"]) == (1, 1)
+
+
+def _tiny_matsim(folder: Path) -> tuple[Path, Path]:
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "network.xml").write_text(
+        '<?xml version="1.0" encoding="utf-8"?>\n<network>\n<nodes>\n'
+        '<node id="1" x="0" y="0"/><node id="2" x="1000" y="0"/><node id="3" x="1000" y="1000"/>\n</nodes>\n'
+        '<links capperiod="01:00:00">\n'
+        '<link id="a" from="1" to="2" length="1000" capacity="1800" freespeed="13.9" permlanes="1" modes="car"/>\n'
+        '<link id="b" from="2" to="3" length="1000" capacity="1800" freespeed="13.9" permlanes="1" modes="car"/>\n'
+        '<link id="c" from="3" to="1" length="1414" capacity="1800" freespeed="13.9" permlanes="1" modes="car"/>\n'
+        '</links>\n</network>\n')
+    (folder / "plans.xml").write_text(
+        '<?xml version="1.0" encoding="utf-8"?>\n<plans>\n<person id="p"><plan selected="yes">\n'
+        '<act type="h" link="a" x="1000" y="0" end_time="08:00:00"/><leg mode="car"><route>2</route></leg>\n'
+        '<act type="w" link="b" x="1000" y="1000" end_time="09:00:00"/><leg mode="car"><route>3 1</route></leg>\n'
+        '<act type="h" link="a" x="1000" y="0"/>\n</plan></person>\n</plans>\n')
+    return folder / "network.xml", folder / "plans.xml"
+
+
+def test_safe_stem():
+    from dedp_sumo.filenames import MAX_STEM, safe_stem
+
+    assert safe_stem("equil test network") == "equil_test_network"
+    assert safe_stem("synthtown") == "synthtown"
+    assert safe_stem('a, b; "c" \'d\'') == "a_b_c_d"
+    assert safe_stem("Zürich Straße Łódź") == "Zurich_Strae_odz"
+    assert safe_stem("../etc/passwd") == "etc_passwd"
+    assert safe_stem("-rf *") == "rf"
+    assert safe_stem("") == safe_stem("東京") == safe_stem("...") == "scenario"
+    long_a, long_b = "x" * 100 + "a", "x" * 100 + "b"
+    assert len(safe_stem(long_a)) == MAX_STEM and safe_stem(long_a) != safe_stem(long_b)
+
+
+@needs_sumo
+@pytest.mark.sumo
+@pytest.mark.parametrize("name", ["equil test network", 'a, b; "c" \'d\' & $HOME', "Zürich Straße 東京", "-x --y", "x" * 200])
+def test_conversion_file_names_are_safe_and_sumo_runs_them(tmp_path, name):
+    """SUMO splits a .sumocfg value at spaces and commas: the files are named by a
+    safe stem, the scenario's name stays as a label in their headers."""
+    import re
+
+    from dedp_sumo.filenames import label
+    from dedp_sumo.importers.matsim_to_sumo import matsim_to_sumo
+    from dedp_sumo.importers.sumo import read_sumocfg
+
+    net, plans = _tiny_matsim(tmp_path / "in")
+    out = tmp_path / "out"
+    cfg = matsim_to_sumo(net, plans, out, name)
+    files = sorted(p.name for p in out.iterdir())
+    assert len(files) == 4 and all(re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9._-]*", f) for f in files), files
+    sc = read_sumocfg(cfg)
+    assert [p.name for p in sc.route_files] == [cfg.name.replace(".sumocfg", ".rou.xml")]
+    for f in (cfg, sc.route_files[0], sc.net):
+        assert label(name) in f.read_text(encoding="utf-8")[:3000], f
+    s = run_sumo(cfg, tmp_path)
+    assert (s["Inserted"], s["arrived"]) == (1, 1)
+
+
+@needs_sumo
+@pytest.mark.sumo
+@pytest.mark.skipif(not (EQUIL / "plans100.xml").is_file(), reason=f"reference data not found at {EQUIL}")
+def test_equil_as_shipped_converts_for_validate(tmp_path):
+    """The equil network names itself 'equil test network'; validate's conversion used
+    that as the file stem and SUMO never found '<route-files value="equil test network.rou.xml">'."""
+    from dedp_sumo.model.io import save_model
+    from dedp_sumo.replay.scenario import scenario_for_model
+
+    m = import_matsim(EQUIL / "network.xml", EQUIL / "plans100.xml")
+    assert m.name == "equil test network"
+    save_model(m, tmp_path / "equil.json.gz")
+    sc = scenario_for_model(m, tmp_path / "equil.json.gz", tmp_path / "work")
+    assert sc.name == "equil test network"
+    assert sc.sumocfg.name == "equil_test_network.sumocfg"
+    assert [p.name for p in sc.route_files] == ["equil_test_network.rou.xml"] and sc.route_files[0].is_file()
