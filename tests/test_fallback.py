@@ -132,3 +132,31 @@ def test_adaptive_programs_are_kept_even_where_fixed_time_would_gain(tmp_path):
     # the learned greens moved, but what the outputs hold is the program's own
     assert float(opt.policy.sig.detach().abs().max()) > 0.1
     assert fb["value_final"] == pytest.approx(v0, rel=1e-6)
+
+
+def test_cli_fallback_message_is_per_kind(tmp_path, capsys):
+    """The message says per kind what was kept and what learned, with that kind's own
+    gain; the whole policy's values (which read as a contradiction) are not in it."""
+    from conftest import run_cli
+
+    f = tmp_path / "model.json"
+    save_model(signal_model(n_a=40, n_b=20, steps=40, step_s=15.0), f)
+    rc, out, _ = run_cli(["optimize", f, "--epochs", "15", "--lr", "0.3", "--signal-interval", "1e9", "--inference",
+                          "meanfield", "--no-progress", "-o", tmp_path / "run"], capsys)
+    assert rc == 0
+    fb = json.loads((tmp_path / "run" / "run.json").read_text())["fallback"]
+    (line,) = [l for l in out.splitlines() if l.startswith("fallback:")]
+    dep, sig = fb["per_kind"]["departures"]["gain"], fb["per_kind"]["signals"]["gain"]
+    assert line.startswith(f"fallback: departures the scenario's own (gain {dep:.6g}), signals learned (gain {sig:.6g}); "), line
+    assert f"margin {fb['margin']:.3g}" in line and f"{fb['value_learned']:.6g}" not in line
+
+
+def test_fallback_message_when_the_kinds_that_passed_gain_too_little_together():
+    from dedp_sumo.optim.fallback import describe
+
+    line = describe({"considered": ["departures", "routes"], "fallen_back": ["departures", "routes"], "margin": 0.5,
+                     "gain_together": 0.25, "per_kind": {"departures": {"gain": 0.75}, "routes": {"gain": -2.0}}})
+    assert line.startswith("departures the scenario's own (gain 0.75, but the kinds that passed gain 0.25 together over "
+                           "the scenario's own), routes the scenario's own (gain -2); "), line
+    # an old run.json without per-kind gains still reads
+    assert describe({"considered": ["routes"], "fallen_back": ["routes"], "margin": 1.0}).startswith("routes the scenario's own;")

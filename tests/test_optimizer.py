@@ -238,3 +238,18 @@ def test_new_messages_are_no_convergence():
     opt.history = [*opt.history[:-1], {**hist[-1], "value_before_refresh": 6619.40}] + [
         {"epoch": 11 + i, "value": 6612.59 + 0.2 * (i + 1)} for i in range(4)]
     assert opt.converged()
+
+
+def test_optimize_epochs_0_reports_the_initial_policys_value(tmp_path, capsys):
+    """--epochs 0 printed 'value nan': no epoch ran, so the value is the initial policy's."""
+    from conftest import run_cli
+
+    m = signal_model(n_a=30, n_b=10, steps=30)
+    model_file = tmp_path / "signal.json"
+    save_model(m, model_file)
+    rc, out, _ = run_cli(["optimize", model_file, "--epochs", "0", "--no-progress", "--no-fallback", "-o", tmp_path / "run"], capsys)
+    assert rc == 0 and "nan" not in out.lower(), out
+    doc = json.loads((tmp_path / "run" / "run.json").read_text())
+    v0 = float(EPOptimizer(m, OptimizeConfig()).evaluate().value)
+    assert doc["epochs"] == 0 and doc["value"] == pytest.approx(v0, rel=1e-6)
+    assert f"0 epochs, value of the initial policy {v0:.3f}" in out

@@ -127,7 +127,8 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     outputs = write_outputs(opt, run_dir, str(model_file), fallback_margin_s=fallback_margin_s)
-    return OptimizeResult(run_dir, opt.epoch_index, opt.history[-1]["value"] if opt.history else float("nan"), interrupted, outputs)
+    value = json.loads((run_dir / "run.json").read_text())["value"]  # the initial policy's after no epoch
+    return OptimizeResult(run_dir, opt.epoch_index, value, interrupted, outputs)
 
 
 def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_margin_s: float | None = MIN_GAIN_S_PER_AGENT) -> tuple[str, ...]:
@@ -197,8 +198,10 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
             written.append("routes.rou.xml")
     for name in omitted:
         (run_dir / name).unlink(missing_ok=True)  # a stale file would be replayed as dedp
-    doc = {"model_file": model_file, "epochs": opt.epoch_index, "value": opt.history[-1]["value"] if opt.history else None,
-           "value_per_agent": (opt.history[-1]["value"] / opt.population) if opt.history else None,
+    # without an epoch (--epochs 0) the value is the initial policy's, as evaluated above
+    value = float(opt.history[-1]["value"]) if opt.history else \
+        float(decision.value_learned if decision is not None else traj.value)
+    doc = {"model_file": model_file, "epochs": opt.epoch_index, "value": value, "value_per_agent": value / opt.population,
            "reward": opt.reward, "config": asdict(opt.config), "outputs": written}
     if decision is not None:
         doc["fallback"] = {**decision.to_json(), "omitted": omitted}
@@ -294,11 +297,11 @@ def _run(args) -> int:
                    fallback_margin_s=None if args.no_fallback else args.fallback_margin,
                    notify=lambda m: print(m, file=sys.stderr))
     state = "interrupted; resume with --resume" if res.interrupted else "done"
-    print(f"{res.run_dir}: {res.epochs} epochs, value {res.value:.3f} ({state}); wrote {', '.join(res.outputs)}")
+    initial = " of the initial policy" if res.epochs == 0 else ""
+    print(f"{res.run_dir}: {res.epochs} epochs, value{initial} {res.value:.3f} ({state}); wrote {', '.join(res.outputs)}")
     fb = _read_fallback(res.run_dir)
     if fb and fb.get("fallen_back"):
-        gains = ", ".join(f"{k} {fb['per_kind'][k]['gain']:.3g}" for k in fb["fallen_back"] if k in fb["per_kind"])
-        print(f"fallback: {', '.join(fb['fallen_back'])} kept as the scenario's own (the model predicts no gain over the "
-              f"margin {fb['margin']:.3g}: learned {fb['value_learned']:.6g} vs own {fb['value_own']:.6g}; gain per kind {gains}; "
-              f"see run.json)")
+        from dedp_sumo.optim.fallback import describe
+
+        print(f"fallback: {describe(fb)}; see run.json")
     return 130 if res.interrupted else 0

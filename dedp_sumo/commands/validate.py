@@ -70,8 +70,9 @@ def dedp_plan(info) -> ReplayPlan:
     notes = f"open loop: {', '.join(what) if what else 'no SUMO outputs (nothing to change)'} of {info.run_dir}"
     fb = info.meta.get("fallback") or {}
     if fb.get("fallen_back"):
-        notes += (f"; fallback to the scenario's own {', '.join(fb['fallen_back'])} (model value learned "
-                  f"{fb['value_learned']:.6g} vs own {fb['value_own']:.6g}, margin {fb['margin']:.3g})")
+        from dedp_sumo.optim.fallback import describe
+
+        notes += f"; fallback: {describe(fb)}"
     if fb.get("adaptive_signals_kept"):
         notes += f"; {len(fb['adaptive_signals_kept'])} adaptive signal program(s) kept as they are"
     return ReplayPlan("dedp", route_files=(routes,) if routes is not None else None,

@@ -184,6 +184,9 @@ class FallbackDecision:
     adaptive_signals: tuple[str, ...] = ()
     #: the model's trajectory under what the outputs hold (for prediction.csv)
     trajectory: Trajectory | None = field(default=None, compare=False, repr=False)
+    #: V(kinds whose own gain passed the margin learned, the rest own) - V(own), where
+    #: that was not above the margin and so every kind fell back; else None
+    gain_together: float | None = None
 
     @property
     def kept(self) -> tuple[str, ...]:
@@ -213,8 +216,30 @@ class FallbackDecision:
             "value_learned_per_agent": per_agent(self.value_learned),
             "value_own_per_agent": per_agent(self.value_own),
             "per_kind": self.per_kind,
+            "gain_together": self.gain_together,
             "adaptive_signals_kept": list(self.adaptive_signals),
         }
+
+
+def describe(fb: dict) -> str:
+    """``run.json``'s fallback decision in one line, kind by kind: whether the outputs
+    hold the learned controls or the scenario's own, and that kind's own predicted gain
+    (the whole policy's values would not say why one kind fell back and another not)."""
+    per_kind, fallen, mg = fb.get("per_kind") or {}, set(fb.get("fallen_back") or ()), fb.get("margin", 0.0)
+    together = fb.get("gain_together")
+    parts = []
+    for k in fb.get("considered") or ():
+        gain = (per_kind.get(k) or {}).get("gain")
+        text = f"{k} the scenario's own" if k in fallen else f"{k} learned"
+        if gain is not None:
+            text += f" (gain {gain:.6g}"
+            if k in fallen and gain > mg and together is not None:
+                text += f", but the kinds that passed gain {together:.6g} together over the scenario's own"
+            text += ")"
+        parts.append(text)
+    line = ", ".join(parts) or "no control kind to compare"
+    return (f"{line}; a kind's gain is the model's value with its learned controls less with the scenario's own "
+            f"(utils per episode), learned kept where above the margin {mg:.3g}")
 
 
 def decide(opt, min_gain_s: float = MIN_GAIN_S_PER_AGENT) -> FallbackDecision:
@@ -249,11 +274,13 @@ def decide(opt, min_gain_s: float = MIN_GAIN_S_PER_AGENT) -> FallbackDecision:
         v_final = trajs[fallen].value if fallen in trajs else value(fallen)
     else:
         v_final = v_learned
+    together = None
     if not v_final - v_own > mg:
         # what is left learned does not beat the scenario's own controls either
+        together = None if fallen == kinds else float(v_final - v_own)
         fallen, v_final = kinds, v_own
     return FallbackDecision(kinds, fallen, v_learned, v_own, float(v_final), mg, opt.population, per_kind, adaptive,
-                            trajectory=trajs[fallen])
+                            trajectory=trajs[fallen], gain_together=together)
 
 
 @torch.no_grad()
