@@ -13,6 +13,7 @@ from dedp_sumo.commands.benchmark import METHODS, location_groups, resolve_scena
 from dedp_sumo.importers import safexml
 from dedp_sumo.model.io import save_model
 from dedp_sumo.optim.export import load_policy
+from dedp_sumo.replay.scenario import load_run
 
 from models import signal_model
 
@@ -63,7 +64,7 @@ def test_benchmark_writes_every_output_with_its_schema(bench):
         assert tls, name
         veh = [el for ev, el in safexml.iter_elements(rd / "routes.rou.xml") if ev == "end" and el.tag == "vehicle"]
         assert len(veh) == 15, name
-        assert json.loads((rd / "run.json").read_text())["model_file"] == str(model_file)
+        assert load_run(rd).model_file == Path(model_file).resolve()  # run.json names it relative to RUN_DIR
 
 
 def test_seed_fixes_each_methods_result_independently_of_the_others(bench, tmp_path):

@@ -212,6 +212,7 @@ def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run
     replay it in SUMO."""
     from dedp_sumo.commands.optimize import _id_map
     from dedp_sumo.optim.export import POLICY_FORMAT, POLICY_VERSION, write_prediction_csv, write_training_csv
+    from dedp_sumo.replay.scenario import model_record
     from dedp_sumo.replay.sumo_outputs import write_routes_from_tables, write_signal_programs
 
     run_dir = Path(run_dir)
@@ -239,7 +240,7 @@ def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run
         write_prediction_csv(run_dir / "prediction.csv", model, mean_counts)
         written.append("prediction.csv")
     with atomic_write(run_dir / "run.json") as fh:
-        json.dump({"model_file": model_file, "method": name, "value": value, "config": {"controls": list(controls)},
+        json.dump({**model_record(Path(model_file), run_dir), "method": name, "value": value, "config": {"controls": list(controls)},
                    "outputs": written + ["run.json"]}, fh, indent=2)
     return tuple(written + ["run.json"])
 

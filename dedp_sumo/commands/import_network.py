@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Sequence
 
 from dedp_sumo.errors import ConfigError, InputError
+from dedp_sumo.filenames import relative_to
 from dedp_sumo.importers.safexml import root_tag
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.io import save_model
@@ -51,6 +52,11 @@ def import_network(
     if model.sumo_config and os.path.isabs(model.sumo_config):
         # the model file names its scenario relative to itself (Model.sumo_config)
         model = dataclasses.replace(model, sumo_config=os.path.relpath(model.sumo_config, Path(output).resolve().parent))
+    if model.source_format == "matsim":
+        # so do MATSim models their network, plans and config: validate then finds them
+        # from any working directory, and after the model moved together with them
+        model = dataclasses.replace(model, source_files=tuple(relative_to(f, Path(output).resolve().parent)
+                                                              for f in model.source_files))
     save_model(model, output)
     return model
 

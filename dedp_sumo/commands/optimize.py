@@ -60,10 +60,13 @@ def _load_checkpoint(run_dir: Path) -> dict:
 
 def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume: bool = False, progress: bool = True,
              fallback_margin_s: float | None = MIN_GAIN_S_PER_AGENT,
-             notify: Callable[[str], None] | None = None) -> OptimizeResult:
+             notify: Callable[[str], None] | None = None, bundle_model: bool = False) -> OptimizeResult:
     """``fallback_margin_s``: see :func:`write_outputs` (None keeps the learned controls
     whatever the model predicts).  ``notify`` receives warnings about the model (its
-    time step too coarse for its links) before the run starts."""
+    time step too coarse for its links) before the run starts.  ``bundle_model``
+    copies the model file into RUN_DIR (a resumed run that bundled keeps doing so)."""
+    if resume:
+        bundle_model = _check_same_model(Path(run_dir), Path(model_file)) or bundle_model
     model = load_model(model_file)
     warning = model.resolution_warning()
     if warning and notify:
@@ -126,12 +129,13 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
             bar.close()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-    outputs = write_outputs(opt, run_dir, str(model_file), fallback_margin_s=fallback_margin_s)
+    outputs = write_outputs(opt, run_dir, str(model_file), fallback_margin_s=fallback_margin_s, bundle_model=bundle_model)
     value = json.loads((run_dir / "run.json").read_text())["value"]  # the initial policy's after no epoch
     return OptimizeResult(run_dir, opt.epoch_index, value, interrupted, outputs)
 
 
-def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_margin_s: float | None = MIN_GAIN_S_PER_AGENT) -> tuple[str, ...]:
+def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_margin_s: float | None = MIN_GAIN_S_PER_AGENT,
+                  bundle_model: bool = False) -> tuple[str, ...]:
     """Write RUN_DIR's outputs for the optimizer's current policy.
 
     Unless ``fallback_margin_s`` is None, the learned controls are first compared in
@@ -140,7 +144,9 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     back, and its SUMO-native file is not written (a stale one is removed), so that
     replaying RUN_DIR runs the scenario's own programs, routes or schedule.
     ``prediction.csv`` is the model's prediction under what the outputs hold.
-    ``run.json`` records the decision under ``fallback``."""
+    ``run.json`` records the decision under ``fallback``, and the model file relative
+    to RUN_DIR with its sha256 (``bundle_model``: a copy in RUN_DIR;
+    :func:`dedp_sumo.replay.scenario.model_record`)."""
     from dedp_sumo.optim.fallback import adaptive_signals, decide, own_tables
 
     model, cm = opt.model, opt.cm
@@ -201,7 +207,9 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     # without an epoch (--epochs 0) the value is the initial policy's, as evaluated above
     value = float(opt.history[-1]["value"]) if opt.history else \
         float(decision.value_learned if decision is not None else traj.value)
-    doc = {"model_file": model_file, "epochs": opt.epoch_index, "value": value, "value_per_agent": value / opt.population,
+    from dedp_sumo.replay.scenario import model_record
+
+    doc = {**model_record(Path(model_file), run_dir, bundle=bundle_model), "epochs": opt.epoch_index, "value": value, "value_per_agent": value / opt.population,
            "reward": opt.reward, "config": asdict(opt.config), "outputs": written}
     if decision is not None:
         doc["fallback"] = {**decision.to_json(), "omitted": omitted}
@@ -210,6 +218,20 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     with atomic_write(run_dir / "run.json") as fh:
         json.dump(doc, fh, indent=2)
     return tuple(written)
+
+
+def _check_same_model(run_dir: Path, model_file: Path) -> bool:
+    """Before ``--resume``: the model file must be the one RUN_DIR's run.json names by
+    its sha256 (a one-line error otherwise); True where that run bundled its model."""
+    from dedp_sumo.replay.scenario import check_model
+
+    try:
+        meta = json.loads((run_dir / "run.json").read_text())
+    except (OSError, ValueError):
+        return False  # interrupted before its first outputs: the checkpoint alone
+    if isinstance(meta, dict) and meta.get("model_sha256") and Path(model_file).is_file():
+        check_model(run_dir / "run.json", Path(model_file), str(meta["model_sha256"]))
+    return bool(isinstance(meta, dict) and meta.get("model_bundled"))
 
 
 def _read_fallback(run_dir: Path) -> dict | None:
@@ -280,6 +302,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("-o", "--output", type=Path, required=True, help="RUN_DIR")
     p.add_argument("--resume", action="store_true", help="continue the run in RUN_DIR from its checkpoint")
+    p.add_argument("--bundle-model", action="store_true",
+                   help="copy the model file into RUN_DIR (run.json names it there), so RUN_DIR moves and validates alone "
+                        "wherever the scenario files the model names are found")
     p.set_defaults(run=_run)
 
 
@@ -295,7 +320,7 @@ def _run(args) -> int:
         raise ConfigError(f"--fallback-margin {args.fallback_margin:g}: give a non-negative number of seconds")
     res = optimize(args.model, args.output, cfg, resume=args.resume, progress=not args.no_progress,
                    fallback_margin_s=None if args.no_fallback else args.fallback_margin,
-                   notify=lambda m: print(m, file=sys.stderr))
+                   notify=lambda m: print(m, file=sys.stderr), bundle_model=args.bundle_model)
     state = "interrupted; resume with --resume" if res.interrupted else "done"
     initial = " of the initial policy" if res.epochs == 0 else ""
     print(f"{res.run_dir}: {res.epochs} epochs, value{initial} {res.value:.3f} ({state}); wrote {', '.join(res.outputs)}")

@@ -150,7 +150,7 @@ def validate(
     work = report_dir / "work"
     info = load_run(Path(run_dir))
     model = info.model
-    scenario = scenario_for_model(model, info.model_file, work)
+    scenario = scenario_for_model(model, info.model_file, work, info.scenario_bases)
     if end_s is not None:
         if end_s <= scenario.begin_s:
             raise ConfigError(f"--end {end_s:g}: must be after the scenario's begin {scenario.begin_s:g} s")
