@@ -118,3 +118,42 @@ def test_matsim_model_finds_its_sources_after_moving(tmp_path, monkeypatch, caps
     monkeypatch.chdir(tmp_path / "elsewhere")
     sc = scenario_for_run(tmp_path / "moved" / "out" / "exp" / "run", tmp_path / "work")
     assert sc.route_files and all(p.is_file() for p in sc.route_files)
+
+
+EQUIL = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "matsim" / "equil"
+
+
+@pytest.mark.slow
+@pytest.mark.sumo
+@pytest.mark.skipif(not (EQUIL / "plans100.xml").is_file(), reason=f"reference data not found at {EQUIL}")
+def test_matsim_equil_import_optimize_validate_from_elsewhere(tmp_path, monkeypatch, capsys, sumo_home):
+    """MATSim's own example as a new user runs it: import-network with paths relative to
+    where it runs, optimize, then validate from another working directory.  validate
+    failed on the network's name ('equil test network': SUMO split the .sumocfg's file
+    names at its spaces) and on the model path run.json held as typed."""
+    import os
+
+    proj, elsewhere = tmp_path / "proj", tmp_path / "elsewhere"
+    proj.mkdir()
+    elsewhere.mkdir()
+    monkeypatch.chdir(proj)
+    data = os.path.relpath(EQUIL, proj)
+    rc, _, err = run_cli(["import-network", f"{data}/network.xml", "--plans", f"{data}/plans100.xml", "-o", "models/equil.json.gz"], capsys)
+    assert rc == 0, err
+    rc, out, err = run_cli(["optimize", "models/equil.json.gz", "--epochs", "1", "--no-progress", "-o", "runs/equil"], capsys)
+    assert rc == 0, err
+    assert "nan" not in out
+    fb = json.loads((proj / "runs" / "equil" / "run.json").read_text())["fallback"]
+    for kind in fb["considered"]:  # the message says per kind what was kept, with its own gain
+        state = "the scenario's own" if kind in fb["fallen_back"] else "learned"
+        assert f"{kind} {state} (gain {fb['per_kind'][kind]['gain']:.6g}" in out or not fb["fallen_back"], out
+    monkeypatch.chdir(elsewhere)
+    rc, out, err = run_cli(["validate", "../proj/runs/equil", "--runs", "1", "--baselines", "original", "--no-progress",
+                            "-o", "report"], capsys)
+    assert rc == 0, err
+    report = json.loads((elsewhere / "report" / "report.json").read_text())
+    assert report["scenario"]["name"] == "equil test network"
+    assert Path(report["scenario"]["sumocfg"]).name == "equil_test_network.sumocfg"
+    for policy in ("original", "dedp"):
+        p = report["policies"][policy]
+        assert p["runs_ok"] == 1 and p["score"] is not None, (policy, p)
