@@ -291,13 +291,13 @@ def edge_of(source_id: str, id_map: dict[str, str] | None) -> str:
     return (id_map or {}).get(source_id, source_id)
 
 
-def write_routes_from_tables(model: Model, tables: dict, path: Path, id_map: dict[str, str] | None = None, *,
-                             departures: bool = True, routes: bool = True) -> None:
-    """``routes.rou.xml`` for a policy's tables (layout of
-    :func:`dedp_sumo.optim.export.policy_tables`): the departure times of its
-    ``planned_curve`` (when ``departures``; else the plans' own) and routes drawn from
-    its ``split`` per route interval (when ``routes``; else every leg keeps the
-    demand's own route)."""
+def learned_trips(model: Model, tables: dict, *, departures: bool = True,
+                  routes: bool = True) -> tuple[dict[tuple[int, int], float], dict[tuple[int, int], list[int]]]:
+    """The departure times and routes a policy's tables (layout of
+    :func:`dedp_sumo.optim.export.policy_tables`) give every leg: departures from its
+    ``planned_curve`` (when ``departures``; else none, the plans' own), routes drawn
+    from its ``split`` per route interval (when ``routes``; else none, every leg keeps
+    the demand's own route)."""
     curve = tables.get("planned_curve") if departures else None
     deps = departure_times(model, np.asarray(curve)) if curve is not None else {}
     assigned = {}
@@ -309,4 +309,11 @@ def write_routes_from_tables(model: Model, tables: dict, path: Path, id_map: dic
             return {e: float(split[e, k]) for e in model.diverges[di].events}
 
         assigned = assign_routes(model, split_at, deps)
+    return deps, assigned
+
+
+def write_routes_from_tables(model: Model, tables: dict, path: Path, id_map: dict[str, str] | None = None, *,
+                             departures: bool = True, routes: bool = True) -> None:
+    """``routes.rou.xml`` for a policy's tables (see :func:`learned_trips`)."""
+    deps, assigned = learned_trips(model, tables, departures=departures, routes=routes)
     write_routes(model, deps, assigned, path, id_map)
