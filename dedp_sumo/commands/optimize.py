@@ -3,7 +3,7 @@
 RUN_DIR receives the policy file, ``training.csv`` (epoch,value,wall_s),
 ``prediction.csv`` (expected count per location and step under the final policy),
 ``training.png`` and SUMO-native ``signals.add.xml`` / ``routes.rou.xml`` for the
-controls optimised.  A checkpoint is written atomically after every epoch; Ctrl-C
+controls optimised (and, for a MATSim model, ``plans.xml.gz``: MATSim's population).  A checkpoint is written atomically after every epoch; Ctrl-C
 or SIGTERM stops at the end of the running epoch (a second one at once, back to the
 last complete epoch) and writes the outputs of the last complete epoch, and
 ``--resume`` continues from the checkpoint.
@@ -22,7 +22,7 @@ import numpy as np
 
 from dedp_sumo import tensorfile
 from dedp_sumo.atomic import atomic_write
-from dedp_sumo.errors import ConfigError
+from dedp_sumo.errors import ConfigError, XMLFormatError
 from dedp_sumo.model.io import load_model
 from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, saved_config
 from dedp_sumo.optim.export import policy_tables, save_policy, write_prediction_csv, write_training_csv
@@ -179,18 +179,24 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
             written.append("signals.add.xml")
     if ("departures" in opt.config.controls or "routes" in opt.config.controls) and model.agents:
         # the route file carries departures and routes; it is left out when every
-        # kind it would carry is the scenario's own
+        # kind it would carry is the scenario's own; so is a MATSim model's plans.xml.gz
         carried = [k for k in ("departures", "routes") if decision is not None and k in decision.kinds]
+        trip_files = ["routes.rou.xml"] + (["plans.xml.gz"] if model.source_format == "matsim" else [])
         if carried and all(k in fallen for k in carried):
-            omitted.append("routes.rou.xml")
+            omitted += trip_files
         else:
-            from dedp_sumo.replay.sumo_outputs import write_routes_from_tables
+            from dedp_sumo.replay.sumo_outputs import learned_trips, write_routes
 
             learned_deps = "departures" in opt.config.controls and "departures" not in fallen
             # fallen-back routes: every leg keeps the demand's own route
-            write_routes_from_tables(model, tables, run_dir / "routes.rou.xml", _id_map(model_file, model),
-                                     departures=learned_deps, routes="routes" not in fallen)
+            deps, routes = learned_trips(model, tables, departures=learned_deps, routes="routes" not in fallen)
+            write_routes(model, deps, routes, run_dir / "routes.rou.xml", _id_map(model_file, model))
             written.append("routes.rou.xml")
+            if model.source_format == "matsim":
+                from dedp_sumo.replay.matsim_outputs import write_plans
+
+                write_plans(model, deps, routes, run_dir / "plans.xml.gz", _source_plans(model_file, model))
+                written.append("plans.xml.gz")
     for name in omitted:
         (run_dir / name).unlink(missing_ok=True)  # a stale file would be replayed as dedp
     doc = {"model_file": model_file, "epochs": opt.epoch_index, "value": opt.history[-1]["value"] if opt.history else None,
@@ -219,6 +225,23 @@ def _id_map(model_file: str, model) -> dict[str, str] | None:
     cand = base.with_name(base.name.replace(".sumocfg", ".idmap.json"))
     if cand.is_file():
         return json.loads(cand.read_text())
+    return None
+
+
+def _source_plans(model_file: str, model) -> Path | None:
+    """The MATSim plans a model was imported from, if they are still where
+    import-network read them (their persons' coordinates and attributes are kept)."""
+    from dedp_sumo.importers import safexml
+    from dedp_sumo.replay.scenario import _resolve
+
+    base = Path(model_file).resolve().parent
+    for f in model.source_files[1:]:
+        p = _resolve(f, base, *base.parents)
+        try:
+            if p is not None and safexml.root_tag(p) in ("plans", "population"):
+                return p
+        except (OSError, XMLFormatError):
+            continue
     return None
 
 
