@@ -345,16 +345,21 @@ def read_plans(path: Path, net: MatsimNetwork, stats: PlanStats | None = None) -
         )
 
 
+def selected_plan(person: Element) -> Element | None:
+    """A ``<person>``'s selected ``<plan>`` (else its first; None without plans)."""
+    plans = [c for c in person if c.tag == "plan"]
+    return next((p for p in plans if (p.get("selected") or "").lower() in ("yes", "true")), plans[0] if plans else None)
+
+
 def _person_plan(path: Path, person: Element, net: MatsimNetwork, version: int, cache, st: PlanStats) -> RawPlan | None:
     pid = person.get("id") or ""
     where = f"{path} <person id='{pid}'>"
     if not pid:
         raise DemandError(f"{path} <person>: a person without id; give every person an id")
-    plans = [c for c in person if c.tag == "plan"]
-    if not plans:
+    sel = selected_plan(person)
+    if sel is None:
         st.skipped_no_trip += 1
         return None
-    sel = next((p for p in plans if (p.get("selected") or "").lower() in ("yes", "true")), plans[0])
     acts: list[RawActivity] = []
     legs_raw: list[Element] = []
     act_els: list[Element] = []

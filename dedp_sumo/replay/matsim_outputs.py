@@ -27,7 +27,7 @@ from xml.etree.ElementTree import Element
 from xml.sax.saxutils import escape, quoteattr
 
 from dedp_sumo.atomic import atomic_write
-from dedp_sumo.importers.matsim import _stream
+from dedp_sumo.importers.matsim import _stream, selected_plan
 from dedp_sumo.model.core import Agent, Model
 
 HEADER = ('<?xml version="1.0" encoding="utf-8"?>\n'
@@ -103,17 +103,12 @@ def _attr(name: str, value: str) -> str:
     return f" {name}={quoteattr(value)}"
 
 
-def _selected(person: Element) -> Element | None:
-    plans = [c for c in person if c.tag == "plan"]
-    return next((p for p in plans if (p.get("selected") or "").lower() in ("yes", "true")), plans[0] if plans else None)
-
-
 def _coords(model: Model, ag: Agent, person: Element | None) -> list[tuple[str, str] | None]:
     """The input's ``x``/``y`` of each of the agent's activities (None where unknown):
     the input's activities are walked in order, and those the importer merged into
     the previous one are skipped."""
     out: list[tuple[str, str] | None] = [None] * len(ag.activities)
-    plan = _selected(person) if person is not None else None
+    plan = selected_plan(person) if person is not None else None
     if plan is None:
         return out
     src = [a for a in plan if a.tag in ("act", "activity")]
