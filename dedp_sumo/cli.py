@@ -74,7 +74,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="model time step in seconds (default 60), or 'auto': the longest of 60, 30, 20, 15, 10, 6, 5, 4, 3, "
                           "2, 1 s at which the demand's trips take at most twice their free-flow time in the model (a vehicle "
                           "crosses at most one link per step)")
-    imp.add_argument("--sample-factor", type=float, default=1.0, help="each modelled individual stands for 1/f vehicles; capacities are scaled by f")
+    imp.add_argument("--sample-factor", type=float, default=None,
+                     help="each modelled individual stands for 1/f vehicles; capacities are scaled by f "
+                          "(default: a MATSim config's qsim flowCapacityFactor, else 1)")
     imp.add_argument("--route-choice", choices=("destination", "any"), default="destination",
                      help="which splits optimize may control: 'destination' (default) only where the through traffic is bound "
                           "for one facility; 'any' the paper's aggregate splits, also where it is bound for several (the model "

@@ -57,3 +57,18 @@ def relative_to(path: str | os.PathLike, folder: str | os.PathLike) -> str:
         return Path(os.path.relpath(p, f)).as_posix()
     except ValueError:
         return str(p)
+
+
+def find_path(p: str, *bases: Path, cwd_first: bool = True) -> Path | None:
+    """``p`` as given (absolute, or relative to the working directory), else relative
+    to each of ``bases``: older run.json and model files store paths as the user typed
+    them.  ``cwd_first=False`` tries the working directory last."""
+    path = Path(p)
+    if path.is_absolute():
+        return path if path.exists() else None
+    cands = [b / path for b in bases]
+    cands.insert(0 if cwd_first else len(cands), Path.cwd() / path)
+    for cand in cands:
+        if cand.exists():
+            return cand.resolve()
+    return None

@@ -13,8 +13,8 @@ from dedp_sumo.learners.common import convergence_epoch
 from dedp_sumo.commands.benchmark import METHODS, location_groups, resolve_scenario
 from dedp_sumo.importers import safexml
 from dedp_sumo.model.io import save_model
-from dedp_sumo.optim.export import load_policy
-from dedp_sumo.replay.scenario import load_run
+from dedp_sumo.rundir import read_policy
+from dedp_sumo.rundir import RunDir
 
 from models import signal_model
 
@@ -59,13 +59,13 @@ def test_benchmark_writes_every_output_with_its_schema(bench):
     assert len(rows) == 1 + len(METHODS) * 2 * 3  # epochs 0, 1, 2 per method and seed
     for name in METHODS:
         rd = out / "replay" / name
-        doc = load_policy(rd / "policy.pt")  # what validate reads
+        doc = read_policy(rd / "policy.pt")  # what validate reads
         assert doc["model_file"] == str(model_file)
         tls = [el for ev, el in safexml.iter_elements(rd / "signals.add.xml") if ev == "end" and el.tag == "tlLogic"]
         assert tls, name
         veh = [el for ev, el in safexml.iter_elements(rd / "routes.rou.xml") if ev == "end" and el.tag == "vehicle"]
         assert len(veh) == 15, name
-        assert load_run(rd).model_file == Path(model_file).resolve()  # run.json names it relative to RUN_DIR
+        assert RunDir(rd).load().model_file == Path(model_file).resolve()  # run.json names it relative to RUN_DIR
 
 
 def test_seed_fixes_each_methods_result_independently_of_the_others(bench, tmp_path):
@@ -96,7 +96,7 @@ def test_ac_without_the_rl_extra_is_a_config_error_naming_it(tmp_path, capsys, m
     assert not (tmp_path / "o").exists()
 
 
-def test_scenario_folder_is_imported_as_its_readme_says(tmp_path):
+def test_scenario_folder_takes_its_sample_factor_from_its_matsim_config(tmp_path):
     model, model_file = resolve_scenario(REPO / "networks" / "synthtown", tmp_path)
     assert model.sample_factor == 0.2 and len(model.agents) == 50
     assert model_file == tmp_path / "model.json.gz" and model_file.is_file()

@@ -11,7 +11,7 @@ import pytest
 from dedp_sumo.commands.optimize import write_outputs
 from dedp_sumo.model.io import save_model
 from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
-from dedp_sumo.optim.export import load_policy
+from dedp_sumo.rundir import read_policy
 from dedp_sumo.optim.fallback import WithOwnControls, decide, margin, policy_value
 from models import parallel_routes_model, signal_model
 
@@ -99,7 +99,7 @@ def test_parallel_routes_keep_the_learned_split(tmp_path):
     assert fb["fallen_back"] == [] and fb["kept"] == ["routes"]
     assert fb["predicted_gain"] > fb["margin"]
 
-    split = load_policy(run / "policy.pt")["tables"]["split"][:, 0].numpy()
+    split = read_policy(run / "policy.pt")["tables"]["split"][:, 0].numpy()
     slow_share = float(split[1] / (split[0] + split[1]))
     assert 0.2 < slow_share < 0.5  # learned: the slow route is used, the fast one still more
     routes = (run / "routes.rou.xml").read_text()

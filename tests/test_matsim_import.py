@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from dedp_sumo.cli import main
-from dedp_sumo.errors import DemandError
+from dedp_sumo.errors import DemandError, InputError
 from dedp_sumo.importers.matsim import import_matsim, parse_time, read_config
 from dedp_sumo.model.io import load_model, save_model
 
@@ -446,3 +446,15 @@ def test_network_v2_with_attributes_gzip(tmp_path):
     m = import_matsim(net, None)
     (x,) = m.locations
     assert x.source_id == "x" and x.flow_capacity_vps == pytest.approx(150 / 900) and x.storage_veh == pytest.approx(100 * 2 / 5.0)
+
+
+def test_the_sample_factor_comes_from_the_configs_flow_capacity_factor(tmp_path):
+    st = Path(__file__).resolve().parents[1] / "networks" / "synthtown"
+    assert import_matsim(st / "network.xml", st / "plans.xml").sample_factor == 0.2  # config.xml: qsim flowCapacityFactor
+    assert import_matsim(st / "network.xml", st / "plans.xml", sample_factor=0.5).sample_factor == 0.5
+    cfg = tmp_path / "config.xml"
+    cfg.write_text((st / "config.xml").read_text().replace('name="flowCapacityFactor" value="0.2"', 'name="flowCapacityFactor" value="-1"'))
+    with pytest.raises(InputError, match="flowCapacityFactor"):
+        import_matsim(st / "network.xml", st / "plans.xml", config=cfg)
+    cfg.write_text((st / "config.xml").read_text().replace('<param name="flowCapacityFactor" value="0.2" />', ''))
+    assert import_matsim(st / "network.xml", st / "plans.xml", config=cfg).sample_factor == 1.0

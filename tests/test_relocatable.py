@@ -14,7 +14,8 @@ from conftest import run_cli
 from dedp_sumo.errors import ConfigError, InputError
 from dedp_sumo.filenames import sha256_file
 from dedp_sumo.model.io import save_model
-from dedp_sumo.replay.scenario import load_run, scenario_for_run
+from dedp_sumo.replay.scenario import scenario_for_run
+from dedp_sumo.rundir import RunDir
 from models import signal_model
 
 
@@ -38,7 +39,7 @@ def test_run_dir_moved_with_its_model_loads_from_anywhere(tmp_path, monkeypatch,
     shutil.move(tmp_path / "project", tmp_path / "moved")
     (tmp_path / "elsewhere").mkdir()
     monkeypatch.chdir(tmp_path / "elsewhere")
-    info = load_run(tmp_path / "moved" / "out" / "exp1" / "run")
+    info = RunDir(tmp_path / "moved" / "out" / "exp1" / "run").load()
     assert info.model_file == (tmp_path / "moved" / "models" / "m.json").resolve()
     # --resume of the moved run, from elsewhere, with the paths as they are now
     moved = tmp_path / "moved"
@@ -62,7 +63,7 @@ def test_missing_or_different_model_names_the_expected_hash(tmp_path, monkeypatc
     assert rc == 2 and err.startswith("InputError: ") and digest in err, err
     model.unlink()
     with pytest.raises(InputError, match=f"not found; put the model file with sha256 {digest} there"):
-        load_run(run)
+        RunDir(run).load()
 
 
 def test_bundled_model_moves_with_the_run_dir_alone(tmp_path, monkeypatch, capsys):
@@ -74,7 +75,7 @@ def test_bundled_model_moves_with_the_run_dir_alone(tmp_path, monkeypatch, capsy
     shutil.rmtree(tmp_path / "project")
     (tmp_path / "elsewhere").mkdir()
     monkeypatch.chdir(tmp_path / "elsewhere")
-    info = load_run(tmp_path / "sent")
+    info = RunDir(tmp_path / "sent").load()
     assert info.model_file == (tmp_path / "sent" / "model.json").resolve()
     # --resume from the bundled copy keeps bundling and keeps where it came from
     rc, _, err = run_cli(["optimize", tmp_path / "sent" / "model.json", "--epochs", "2", "--no-progress", "--no-fallback",
@@ -87,14 +88,14 @@ def test_bundled_model_moves_with_the_run_dir_alone(tmp_path, monkeypatch, capsy
 def test_old_run_json_with_a_plain_path_still_loads(tmp_path, monkeypatch, capsys):
     run = _project(tmp_path / "project", monkeypatch, capsys)
     meta = json.loads((run / "run.json").read_text())
-    for k in ("model_sha256", "model_bundled"):
+    for k in ("format", "version", "model_sha256", "model_bundled"):  # version 1 had none of them
         meta.pop(k)
     meta["model_file"] = "models/m.json"  # as typed where optimize ran
     (run / "run.json").write_text(json.dumps(meta))
-    assert load_run(run).model_file == (tmp_path / "project" / "models" / "m.json").resolve()
+    assert RunDir(run).load().model_file == (tmp_path / "project" / "models" / "m.json").resolve()
     monkeypatch.chdir(tmp_path)
     with pytest.raises(ConfigError, match="run validate from where optimize ran, or rerun optimize"):
-        load_run(run)
+        RunDir(run).load()
 
 
 @pytest.mark.sumo
@@ -157,3 +158,17 @@ def test_matsim_equil_import_optimize_validate_from_elsewhere(tmp_path, monkeypa
     for policy in ("original", "dedp"):
         p = report["policies"][policy]
         assert p["runs_ok"] == 1 and p["score"] is not None, (policy, p)
+
+
+def test_a_run_of_another_format_version_is_refused_naming_it(tmp_path, monkeypatch, capsys):
+    from dedp_sumo.errors import ModelFormatError
+    from dedp_sumo.rundir import RUN_FORMAT, RUN_VERSION
+
+    run = _project(tmp_path / "project", monkeypatch, capsys)
+    meta = json.loads((run / "run.json").read_text())
+    assert (meta["format"], meta["version"]) == (RUN_FORMAT, RUN_VERSION)
+    (run / "run.json").write_text(json.dumps({**meta, "version": RUN_VERSION + 1}))
+    with pytest.raises(ModelFormatError, match=f"run format '{RUN_FORMAT}' version {RUN_VERSION + 1} is not supported"):
+        RunDir(run).load()
+    rc, _, err = run_cli(["validate", run, "--runs", "1", "-o", tmp_path / "rep"], capsys)
+    assert rc == 2 and len(err.strip().splitlines()) == 1 and f"version {RUN_VERSION + 1}" in err

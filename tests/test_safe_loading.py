@@ -101,8 +101,8 @@ def st_run(tmp_path_factory, sumo_home):
 
 @pytest.mark.sumo
 def test_validate_closed_loop_refuses_a_planted_policy(st_run, tmp_path, capsys):
-    run = tmp_path / "run"
-    shutil.copytree(st_run, run)
+    shutil.copytree(st_run.parent, tmp_path / "st")  # the run with its model: run.json names it relative to RUN_DIR
+    run = tmp_path / "st" / "run"
     torch.load(run / "policy.pt", weights_only=True)
     plant(run / "policy.pt", tmp_path / "ran")
     rc, _, err = run_cli(["validate", run, "--closed-loop", "--runs", "1", "--no-progress", "-o", tmp_path / "rep"], capsys)
@@ -113,7 +113,7 @@ def test_validate_closed_loop_refuses_a_planted_policy(st_run, tmp_path, capsys)
 def test_benchmark_rescore_refuses_a_planted_policy(st_run, tmp_path, capsys):
     out = tmp_path / "bench"
     (out / "replay" / "ep").mkdir(parents=True)
-    model_file = json.loads((st_run / "run.json").read_text())["model_file"]
+    model_file = str((st_run / json.loads((st_run / "run.json").read_text())["model_file"]).resolve())
     (out / "table.json").write_text(json.dumps({"model_file": model_file, "controls": ["departures", "routes"],
                                                 "methods": {"ep": {}}}))
     plant(out / "replay" / "ep" / "policy.pt", tmp_path / "ran")

@@ -289,7 +289,8 @@ def test_closed_loop_sets_the_policy_greens_on_the_grid(tmp_path, sumo_home):
     from dedp_sumo.commands.import_network import import_network
     from dedp_sumo.commands.validate import validate
     from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
-    from dedp_sumo.optim.export import save_policy
+    from dedp_sumo.optim.export import policy_doc
+    from dedp_sumo.rundir import RunDir
     from dedp_sumo.replay.sumo_outputs import write_signal_programs
 
     cfg = _free_green_grid(tmp_path)
@@ -304,7 +305,7 @@ def test_closed_loop_sets_the_policy_greens_on_the_grid(tmp_path, sumo_home):
         green = opt.policy._green.cpu().numpy()
     run = tmp_path / "run"
     run.mkdir()
-    save_policy(run / "policy.pt", opt, {"green": torch.as_tensor(green), "signal_interval_s": 900.0}, str(model_file))
+    RunDir(run).write_policy(policy_doc(opt, {"green": torch.as_tensor(green), "signal_interval_s": 900.0}, str(model_file)))
     write_signal_programs(model, green, 900.0, run / "signals.add.xml")
     from dataclasses import asdict
 

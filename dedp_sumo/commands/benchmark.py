@@ -1,8 +1,8 @@
 """``dedp-sumo benchmark``: the paper's comparison (Table 1, Figs. 5-6) of EP with the
 PG, AC and GPS baselines on one model and one reward.
 
-Every method learns on the same DEDP (the model file, or a bundled scenario folder
-imported as its README says) and is scored the same way: the **value** is the Monte
+Every method learns on the same DEDP (the model file, or a scenario folder imported
+with its own configuration) and is scored the same way: the **value** is the Monte
 Carlo mean total reward per episode of the learned deterministic policy under the
 stochastic sampler of the DEDP (:class:`dedp_sumo.learners.common.Evaluator`), on
 common random numbers.  During training each method is evaluated every
@@ -33,7 +33,6 @@ import argparse
 import csv
 import importlib
 import json
-import re
 import sys
 import time
 from dataclasses import asdict, dataclass, replace
@@ -43,11 +42,11 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 import torch
 
-from dedp_sumo import tensorfile
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError, InputError, ModelFormatError
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.io import load_model
+from dedp_sumo.rundir import POLICY, PREDICTION, RUN_JSON, SIGNALS, TRAINING, RunDir, policy_document
 from dedp_sumo.commands.validate import DEFAULT_TIMEOUT_S
 
 if TYPE_CHECKING:  # the learners (stable-baselines3, gymnasium) load only when a benchmark runs
@@ -133,15 +132,6 @@ class BenchmarkResult:
 
 
 # ----------------------------------------------------------------------------- scenario
-def _readme_sample_factor(folder: Path) -> float | None:
-    readme = folder / "README.md"
-    if readme.is_file():
-        m = re.search(r"--sample-factor[ =]+([0-9.]+)", readme.read_text(errors="replace"))
-        if m:
-            return float(m.group(1))
-    return None
-
-
 def _first(folder: Path, names) -> Path | None:
     for n in names:
         if (folder / n).is_file():
@@ -150,8 +140,8 @@ def _first(folder: Path, names) -> Path | None:
 
 
 def resolve_scenario(scenario: Path, out_dir: Path, sample_factor: float | None = None) -> tuple[Model, Path]:
-    """A model file, or a scenario folder imported as its README says (MATSim
-    network + plans, or one .sumocfg), into ``out_dir/model.json.gz``."""
+    """A model file, or a scenario folder (MATSim network + plans, whose config.xml
+    gives the sample factor, or one .sumocfg) imported into ``out_dir/model.json.gz``."""
     from dedp_sumo.commands.import_network import import_network
 
     # absolute: the model records its sources, and the SUMO replay finds them from anywhere
@@ -160,10 +150,10 @@ def resolve_scenario(scenario: Path, out_dir: Path, sample_factor: float | None 
         if scenario.name.endswith((".json", ".json.gz")):
             return load_model(scenario), scenario
         target = out_dir / "model.json.gz"
-        return import_network(scenario, target, sample_factor=sample_factor or 1.0), target
+        return import_network(scenario, target, sample_factor=sample_factor), target
     if not scenario.is_dir():
         raise InputError(f"{scenario}: no such scenario folder or model file; pass e.g. networks/synthtown or a model from import-network")
-    f = sample_factor if sample_factor is not None else (_readme_sample_factor(scenario) or 1.0)
+    f = sample_factor
     target = out_dir / "model.json.gz"
     net = _first(scenario, ("network.xml", "network.xml.gz"))
     plans = _first(scenario, ("plans.xml", "plans.xml.gz", "population.xml", "population.xml.gz"))
@@ -225,37 +215,37 @@ def write_replay_dir(model: Model, model_file: str, name: str, tables: dict, run
     ``routes.rou.xml``, ``policy.pt`` (format ``dedp-sumo-policy`` with the tables),
     ``training.csv``, ``prediction.csv`` and ``run.json``, so that ``validate`` can
     replay it in SUMO."""
-    from dedp_sumo.commands.optimize import _id_map
-    from dedp_sumo.optim.export import POLICY_FORMAT, POLICY_VERSION, write_prediction_csv, write_training_csv
-    from dedp_sumo.replay.scenario import model_record
-    from dedp_sumo.replay.sumo_outputs import write_routes_from_tables, write_signal_programs
+    rd = RunDir(run_dir)
+    rd.path.mkdir(parents=True, exist_ok=True)
+    written = _write_replay_files(rd, model, model_file, tables, controls)
+    rd.write_policy(policy_document(config={"controls": list(controls), "policy": name}, policy_kind=name, tables=tables,
+                                    model_file=model_file, model_summary=model.summary(),
+                                    epochs=history[-1]["epoch"] if history else 0, value=value))
+    written.append(POLICY)
+    if history:
+        rd.write_training(history)
+        written.append(TRAINING)
+    if mean_counts is not None:
+        rd.write_prediction(model, mean_counts)
+        written.append(PREDICTION)
+    written.append(RUN_JSON)
+    rd.write_meta({"method": name, "value": value, "config": {"controls": list(controls)}, "outputs": written}, Path(model_file))
+    return tuple(written)
 
-    run_dir = Path(run_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
+
+def _write_replay_files(rd: RunDir, model: Model, model_file: str, tables: dict, controls) -> list[str]:
+    """The SUMO-native (and for MATSim models MATSim-native) files of a policy's tables."""
+    from dedp_sumo.commands.optimize import write_trips
+    from dedp_sumo.replay.sumo_outputs import write_signal_programs
+
     written = []
     if "signals" in controls and model.signals:
-        write_signal_programs(model, tables["green"], tables["signal_interval_s"], run_dir / "signals.add.xml",
+        write_signal_programs(model, tables["green"], tables["signal_interval_s"], rd.file(SIGNALS),
                               tables.get("cycle_scale"), tables.get("offset_shift"))
-        written.append("signals.add.xml")
+        written.append(SIGNALS)
     if ("departures" in controls or "routes" in controls) and model.agents:
-        write_routes_from_tables(model, tables, run_dir / "routes.rou.xml", _id_map(model_file, model),
-                                 departures="departures" in controls)
-        written.append("routes.rou.xml")
-    doc = {"format": POLICY_FORMAT, "version": POLICY_VERSION, "config": {"controls": list(controls), "policy": name},
-           "model_file": model_file, "model_summary": model.summary(), "policy_kind": name, "state_dict": {},
-           "tables": tables, "epochs": (history[-1]["epoch"] if history else 0), "value": value}
-    tensorfile.save(run_dir / "policy.pt", doc)
-    written.append("policy.pt")
-    if history:
-        write_training_csv(run_dir / "training.csv", history)
-        written.append("training.csv")
-    if mean_counts is not None:
-        write_prediction_csv(run_dir / "prediction.csv", model, mean_counts)
-        written.append("prediction.csv")
-    with atomic_write(run_dir / "run.json") as fh:
-        json.dump({**model_record(Path(model_file), run_dir), "method": name, "value": value, "config": {"controls": list(controls)},
-                   "outputs": written + ["run.json"]}, fh, indent=2)
-    return tuple(written + ["run.json"])
+        written += write_trips(rd, model, tables, model_file, departures="departures" in controls)
+    return written
 
 
 def _replay(method, name: str, model: Model, model_file: str, task: DedpTask, sample, run_dir: Path, tr: TrainResult, mean_counts) -> None:
@@ -280,7 +270,8 @@ def replayable(model: Model) -> bool:
 
 def check_replayable(model: Model, model_file: Path, sumo: SumoScoring) -> None:
     """Raise ConfigError (with the fix) when SUMO cannot replay the model, or Ray is missing."""
-    from dedp_sumo.replay.scenario import _resolve, scenario_for_model
+    from dedp_sumo.filenames import find_path
+    from dedp_sumo.replay.scenario import scenario_for_model
 
     fix = "or pass --sumo-runs 0 to benchmark in the model only"
     if not replayable(model):
@@ -293,7 +284,7 @@ def check_replayable(model: Model, model_file: Path, sumo: SumoScoring) -> None:
             raise ConfigError(f"{e}; {fix}") from None
     else:  # validate converts MATSim to SUMO later; its sources must be there
         bases = (model_file.parent, *model_file.parent.parents)
-        missing = [f for f in model.source_files[:2] if _resolve(f, *bases) is None]
+        missing = [f for f in model.source_files[:2] if find_path(f, *bases) is None]
         if missing:
             raise ConfigError(f"{model_file}: its MATSim source '{missing[0]}' is not found (paths are relative to where "
                               f"import-network ran); run benchmark from there, {fix}")
@@ -312,13 +303,12 @@ def sumo_scores(replay_dirs: dict[str, Path], report_dir: Path, sumo: SumoScorin
     Returns ``{"metric", "scores": {method: value}, "policies": {name: metrics}, ...}``;
     a method whose runs all failed scores None (its reason is in the report)."""
     from dedp_sumo.commands.validate import dedp_plan, validate
-    from dedp_sumo.replay.scenario import load_run
 
     if not replay_dirs:
         raise ConfigError("no replay RUN_DIRs to score in SUMO")
     lead = "ep" if "ep" in replay_dirs else next(iter(replay_dirs))
     # validate calls RUN_DIR's own policy "dedp"; the other methods ride along under their names
-    extra = [replace(dedp_plan(load_run(d)), policy=name) for name, d in replay_dirs.items() if name != lead]
+    extra = [replace(dedp_plan(RunDir(d).load()), policy=name) for name, d in replay_dirs.items() if name != lead]
     res = validate(replay_dirs[lead], report_dir, runs=sumo.runs, seed=sumo.seed, baselines=sumo.baselines,
                    workers=sumo.workers, timeout_s=sumo.timeout_s, end_s=sumo.end_s, backend=sumo.backend,
                    ray_address=sumo.ray_address, progress=progress, extra_plans=extra)
@@ -537,10 +527,6 @@ def rescore(out_dir: Path, sumo: SumoScoring, *, progress: bool = True) -> Bench
     MATSim -> SUMO conversion changed), then :func:`sumo_scores` replays them, and
     ``table.json`` / ``table.md`` get the new SUMO columns; everything learned stays
     as it was."""
-    from dedp_sumo.commands.optimize import _id_map
-    from dedp_sumo.optim.export import load_policy
-    from dedp_sumo.replay.sumo_outputs import write_routes_from_tables, write_signal_programs
-
     sumo.validate()
     out_dir = Path(out_dir)
     tf = out_dir / "table.json"
@@ -555,17 +541,12 @@ def rescore(out_dir: Path, sumo: SumoScoring, *, progress: bool = True) -> Bench
     check_replayable(model, Path(model_file), sumo)
     replay_dirs = {}
     for name in names:
-        rd = out_dir / "replay" / name
-        if not (rd / "policy.pt").is_file():
-            raise ConfigError(f"{rd / 'policy.pt'}: not found; the benchmark ran with --no-replay, rerun it without")
-        tables = {k: (v.cpu().numpy() if isinstance(v, torch.Tensor) else v) for k, v in load_policy(rd / "policy.pt")["tables"].items()}
-        if "signals" in controls and model.signals:
-            write_signal_programs(model, tables["green"], tables["signal_interval_s"], rd / "signals.add.xml",
-                                  tables.get("cycle_scale"), tables.get("offset_shift"))
-        if ("departures" in controls or "routes" in controls) and model.agents:
-            write_routes_from_tables(model, tables, rd / "routes.rou.xml", _id_map(model_file, model),
-                                     departures="departures" in controls)
-        replay_dirs[name] = rd
+        rd = RunDir(out_dir / "replay" / name)
+        if rd.output(POLICY) is None:
+            raise ConfigError(f"{rd.file(POLICY)}: not found; the benchmark ran with --no-replay, rerun it without")
+        tables = {k: (v.cpu().numpy() if isinstance(v, torch.Tensor) else v) for k, v in rd.read_policy()["tables"].items()}
+        _write_replay_files(rd, model, model_file, tables, controls)
+        replay_dirs[name] = rd.path
     sumo_doc = sumo_scores(replay_dirs, out_dir / "sumo", sumo, progress=progress)
     for name in names:
         table["methods"][name].update(_sumo_fields(name, sumo_doc))
@@ -711,7 +692,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--eval-runs", type=int, default=16, help="sampler runs per curve evaluation (default 16)")
     p.add_argument("--final-runs", type=int, default=200, help="sampler runs for the final value (default 200)")
     p.add_argument("--controls", default=None, help="comma list of departures,routes,signals (default: all the model has)")
-    p.add_argument("--sample-factor", type=float, default=None, help="for a scenario folder: override the README's --sample-factor")
+    p.add_argument("--sample-factor", type=float, default=None, help="for a scenario folder: override its config.xml's qsim flowCapacityFactor (default 1 without it)")
     p.add_argument("--no-ep-value", action="store_true", help="skip the EP forward-pass value of each final policy")
     p.add_argument("--no-replay", action="store_true", help="do not write replay/NAME RUN_DIRs")
     p.add_argument("--jobs", type=int, default=1, help="processes running (method, seed) pairs in parallel (same results)")

@@ -31,7 +31,7 @@ def import_network(
     begin_s: float | None = None,
     end_s: float | None = None,
     step_s: float | str = 60.0,
-    sample_factor: float = 1.0,
+    sample_factor: float | None = None,
     route_choice: str = "destination",
 ) -> Model:
     """Read ``source`` (+ demand), build the model and write it atomically to ``output``.
@@ -61,7 +61,7 @@ def import_network(
     return model
 
 
-def _import(source: Path, plans, routes, begin_s, end_s, step_s: float, sample_factor: float, route_choice: str) -> Model:
+def _import(source: Path, plans, routes, begin_s, end_s, step_s: float, sample_factor: float | None, route_choice: str) -> Model:
     fmt = detect_format(source)
     if fmt == "matsim":
         from dedp_sumo.importers.matsim import import_matsim

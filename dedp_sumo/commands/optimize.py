@@ -20,16 +20,15 @@ from typing import Callable
 
 import numpy as np
 
-from dedp_sumo import tensorfile
-from dedp_sumo.atomic import atomic_write
 from dedp_sumo.errors import ConfigError, XMLFormatError
 from dedp_sumo.model.io import load_model
 from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, saved_config
-from dedp_sumo.optim.export import policy_tables, save_policy, write_prediction_csv, write_training_csv
+from dedp_sumo.filenames import find_path
+from dedp_sumo.optim.export import policy_doc, policy_tables
 from dedp_sumo.optim.fallback import MIN_GAIN_S_PER_AGENT
 from dedp_sumo.optim.policies import CONTROLS, CYCLES
+from dedp_sumo.rundir import PLANS, PLOT, POLICY, PREDICTION, ROUTES, RUN_JSON, SIGNALS, TRAINING, RunDir, check_model, CHECKPOINT
 
-CHECKPOINT = "checkpoint.pt"
 
 
 @dataclass(frozen=True)
@@ -39,19 +38,6 @@ class OptimizeResult:
     value: float
     interrupted: bool
     outputs: tuple[str, ...]
-
-
-def _save_checkpoint(run_dir: Path, opt: EPOptimizer, model_file: str) -> None:
-    state = opt.state_dict()
-    state["model_file"] = model_file
-    tensorfile.save(run_dir / CHECKPOINT, state)
-
-
-def _load_checkpoint(run_dir: Path) -> dict:
-    p = run_dir / CHECKPOINT
-    if not p.is_file():
-        raise ConfigError(f"{p}: no checkpoint to resume; run without --resume first")
-    return tensorfile.load(p, what="checkpoint", fix="delete it and rerun without --resume")
 
 
 def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume: bool = False, progress: bool = True,
@@ -68,17 +54,18 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
     if warning and notify:
         notify(warning)
     run_dir = Path(run_dir)
+    rd = RunDir(run_dir)
     if resume:
-        state = _load_checkpoint(run_dir)
+        state = rd.read_checkpoint()
         saved = saved_config(state["config"])
         for k in ("controls", "policy", "method", "inference", "objective", "seed", "route_interval_s", "signal_interval_s",
                   "signal_timing", "lost_time_s"):
             if getattr(saved, k) != getattr(config, k):
-                raise ConfigError(f"--resume: {k} was {getattr(saved, k)!r} in {run_dir / CHECKPOINT}, now {getattr(config, k)!r}; use the same options")
+                raise ConfigError(f"--resume: {k} was {getattr(saved, k)!r} in {rd.file(CHECKPOINT)}, now {getattr(config, k)!r}; use the same options")
         if config.reward is not None and config.reward != saved.reward:
-            raise ConfigError(f"--resume: reward was {saved.reward!r} in {run_dir / CHECKPOINT}, now {config.reward!r}; use the same options")
+            raise ConfigError(f"--resume: reward was {saved.reward!r} in {rd.file(CHECKPOINT)}, now {config.reward!r}; use the same options")
         config = replace(saved, epochs=config.epochs, max_epochs=config.max_epochs, device=config.device)
-    elif (run_dir / CHECKPOINT).exists():
+    elif rd.has_checkpoint():
         raise ConfigError(f"{run_dir}: holds a run already; pass --resume to continue it or choose another -o")
     opt = EPOptimizer(model, config)  # checks the options before RUN_DIR exists: a bad one leaves nothing
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -107,7 +94,7 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
         bar = tqdm(total=target, initial=opt.epoch_index, desc="optimize", unit="epoch", disable=not progress, file=sys.stderr)
 
         def on_epoch(o: EPOptimizer) -> None:
-            _save_checkpoint(run_dir, o, str(model_file))
+            rd.write_checkpoint({**o.state_dict(), "model_file": str(model_file)})
             bar.update(1)
             bar.set_postfix(value=f"{o.history[-1]['value']:.2f}", per_agent=f"{o.history[-1]['value'] / o.population:.3f}")
             if stop_requested:
@@ -117,16 +104,15 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
     except KeyboardInterrupt:
         interrupted = True
         # roll back to the last complete epoch so outputs match the checkpoint
-        if (run_dir / CHECKPOINT).exists():
-            st = _load_checkpoint(run_dir)
-            opt.load_state_dict(st)
+        if rd.has_checkpoint():
+            opt.load_state_dict(rd.read_checkpoint())
     finally:
         if bar is not None:
             bar.close()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     outputs = write_outputs(opt, run_dir, str(model_file), fallback_margin_s=fallback_margin_s, bundle_model=bundle_model)
-    value = json.loads((run_dir / "run.json").read_text())["value"]  # the initial policy's after no epoch
+    value = rd.read_meta()["value"]  # the initial policy's after no epoch
     return OptimizeResult(run_dir, opt.epoch_index, value, interrupted, outputs)
 
 
@@ -142,7 +128,7 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     ``prediction.csv`` is the model's prediction under what the outputs hold.
     ``run.json`` records the decision under ``fallback``, and the model file relative
     to RUN_DIR with its sha256 (``bundle_model``: a copy in RUN_DIR;
-    :func:`dedp_sumo.replay.scenario.model_record`)."""
+    :meth:`dedp_sumo.rundir.RunDir.model_record`)."""
     from dedp_sumo.optim.fallback import adaptive_signals, decide, own_tables
 
     model, cm = opt.model, opt.cm
@@ -157,19 +143,16 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     tables = policy_tables(opt, traj)
     if changed:
         tables = own_tables(opt, tables, fallen)
-    written = []
-    save_policy(run_dir / "policy.pt", opt, tables, model_file)
-    written.append("policy.pt")
-    write_training_csv(run_dir / "training.csv", opt.history)
-    written.append("training.csv")
-    write_prediction_csv(run_dir / "prediction.csv", model, cm.to_model_order(traj.mean.T).T.cpu().numpy())
-    written.append("prediction.csv")
-    _plot_training(opt, run_dir / "training.png")
-    written.append("training.png")
+    rd = RunDir(run_dir)
+    rd.write_policy(policy_doc(opt, tables, model_file))
+    rd.write_training(opt.history)
+    rd.write_prediction(model, cm.to_model_order(traj.mean.T).T.cpu().numpy())
+    _plot_training(opt, rd.file(PLOT))
+    written = [POLICY, TRAINING, PREDICTION, PLOT]
     omitted = []
     if signal_kinds and model.signals:
         if all(k in fallen for k in signal_kinds) or len(adaptive) == len(model.signals):
-            omitted.append("signals.add.xml")
+            omitted.append(SIGNALS)
         else:
             from dedp_sumo.replay.sumo_outputs import write_signal_programs
 
@@ -182,65 +165,60 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
                                                  sum(len(s.green_phases) for s in model.signals[:i + 1])) for i in keep])
                 sig_model, green = replace(model, signals=tuple(model.signals[i] for i in keep)), np.asarray(green)[rows]
                 scale, shift = (None if a is None else np.asarray(a)[keep] for a in (scale, shift))
-            write_signal_programs(sig_model, green, tables["signal_interval_s"], run_dir / "signals.add.xml", scale, shift)
-            written.append("signals.add.xml")
+            write_signal_programs(sig_model, green, tables["signal_interval_s"], rd.file(SIGNALS), scale, shift)
+            written.append(SIGNALS)
     if ("departures" in opt.config.controls or "routes" in opt.config.controls) and model.agents:
         # the route file carries departures and routes; it is left out when every
         # kind it would carry is the scenario's own; so is a MATSim model's plans.xml.gz
         carried = [k for k in ("departures", "routes") if decision is not None and k in decision.kinds]
-        trip_files = ["routes.rou.xml"] + (["plans.xml.gz"] if model.source_format == "matsim" else [])
+        trip_files = [ROUTES] + ([PLANS] if model.source_format == "matsim" else [])
         if carried and all(k in fallen for k in carried):
             omitted += trip_files
         else:
-            from dedp_sumo.replay.sumo_outputs import learned_trips, write_routes
-
             learned_deps = "departures" in opt.config.controls and "departures" not in fallen
             # fallen-back routes: every leg keeps the demand's own route
-            deps, routes = learned_trips(model, tables, departures=learned_deps, routes="routes" not in fallen)
-            write_routes(model, deps, routes, run_dir / "routes.rou.xml", _id_map(model_file, model))
-            written.append("routes.rou.xml")
-            if model.source_format == "matsim":
-                from dedp_sumo.replay.matsim_outputs import write_plans
-
-                write_plans(model, deps, routes, run_dir / "plans.xml.gz", _source_plans(model_file, model))
-                written.append("plans.xml.gz")
-    for name in omitted:
-        (run_dir / name).unlink(missing_ok=True)  # a stale file would be replayed as dedp
+            written += write_trips(rd, model, tables, model_file, departures=learned_deps, routes="routes" not in fallen)
+    rd.remove(*omitted)  # a stale file would be replayed as dedp
     # without an epoch (--epochs 0) the value is the initial policy's, as evaluated above
     value = float(opt.history[-1]["value"]) if opt.history else \
         float(decision.value_learned if decision is not None else traj.value)
-    from dedp_sumo.replay.scenario import model_record
-
-    doc = {**model_record(Path(model_file), run_dir, bundle=bundle_model), "epochs": opt.epoch_index, "value": value, "value_per_agent": value / opt.population,
+    doc = {"epochs": opt.epoch_index, "value": value, "value_per_agent": value / opt.population,
            "reward": opt.reward, "config": asdict(opt.config), "outputs": written}
     if decision is not None:
         doc["fallback"] = {**decision.to_json(), "omitted": omitted}
     if opt.cycle_search is not None:
         doc["cycle_search"] = opt.cycle_search
-    with atomic_write(run_dir / "run.json") as fh:
-        json.dump(doc, fh, indent=2)
+    rd.write_meta(doc, Path(model_file), bundle=bundle_model)
     return tuple(written)
+
+
+def write_trips(rd: RunDir, model, tables: dict, model_file: str, *, departures: bool, routes: bool = True) -> list[str]:
+    """The learned departures and routes as ``routes.rou.xml`` and, for a MATSim model,
+    ``plans.xml.gz``; returns the names written."""
+    from dedp_sumo.replay.sumo_outputs import learned_trips, write_routes
+
+    deps, legs = learned_trips(model, tables, departures=departures, routes=routes)
+    write_routes(model, deps, legs, rd.file(ROUTES), _id_map(model_file, model))
+    if model.source_format != "matsim":
+        return [ROUTES]
+    from dedp_sumo.replay.matsim_outputs import write_plans
+
+    write_plans(model, deps, legs, rd.file(PLANS), _source_plans(model_file, model))
+    return [ROUTES, PLANS]
 
 
 def _check_same_model(run_dir: Path, model_file: Path) -> bool:
     """Before ``--resume``: the model file must be the one RUN_DIR's run.json names by
     its sha256 (a one-line error otherwise); True where that run bundled its model."""
-    from dedp_sumo.replay.scenario import check_model
-
-    try:
-        meta = json.loads((run_dir / "run.json").read_text())
-    except (OSError, ValueError):
-        return False  # interrupted before its first outputs: the checkpoint alone
-    if isinstance(meta, dict) and meta.get("model_sha256") and Path(model_file).is_file():
-        check_model(run_dir / "run.json", Path(model_file), str(meta["model_sha256"]))
-    return bool(isinstance(meta, dict) and meta.get("model_bundled"))
+    rd = RunDir(run_dir)
+    meta = rd.read_meta(missing_ok=True)  # empty: interrupted before its first outputs, the checkpoint alone
+    if meta.get("model_sha256") and Path(model_file).is_file():
+        check_model(rd.file(RUN_JSON), Path(model_file), str(meta["model_sha256"]))
+    return bool(meta.get("model_bundled"))
 
 
 def _read_fallback(run_dir: Path) -> dict | None:
-    try:
-        return json.loads((Path(run_dir) / "run.json").read_text()).get("fallback")
-    except (OSError, json.JSONDecodeError):
-        return None
+    return RunDir(run_dir).read_meta(missing_ok=True).get("fallback")
 
 
 def _id_map(model_file: str, model) -> dict[str, str] | None:
@@ -257,11 +235,9 @@ def _source_plans(model_file: str, model) -> Path | None:
     """The MATSim plans a model was imported from, if they are still where
     import-network read them (their persons' coordinates and attributes are kept)."""
     from dedp_sumo.importers import safexml
-    from dedp_sumo.replay.scenario import _resolve
-
     base = Path(model_file).resolve().parent
     for f in model.source_files[1:]:
-        p = _resolve(f, base, *base.parents)
+        p = find_path(f, base, *base.parents)
         try:
             if p is not None and safexml.root_tag(p) in ("plans", "population"):
                 return p

@@ -132,7 +132,8 @@ def validate(
     from dedp_sumo.replay import report as rep
     from dedp_sumo.replay.fidelity import fidelity, read_prediction
     from dedp_sumo.replay.backends import run_all
-    from dedp_sumo.replay.scenario import load_run, scenario_for_model
+    from dedp_sumo.replay.scenario import scenario_for_model
+    from dedp_sumo.rundir import RunDir
 
     if runs < 1:
         raise ConfigError(f"--runs {runs}: give at least one seed")
@@ -148,7 +149,7 @@ def validate(
             probe_address(ray_address)
     report_dir = Path(report_dir)
     work = report_dir / "work"
-    info = load_run(Path(run_dir))
+    info = RunDir(run_dir).load()
     model = info.model
     scenario = scenario_for_model(model, info.model_file, work, info.scenario_bases)
     if end_s is not None:

@@ -36,7 +36,7 @@ from xml.etree.ElementTree import Element
 from dedp_sumo import clock
 from dedp_sumo.errors import ConfigError, DemandError, InputError, NetworkImportError, XMLFormatError
 from dedp_sumo.importers import safexml
-from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model
+from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model, check_sample_factor
 from dedp_sumo.model.core import VEHICLE_SPACE_M, ActivityParams, Location, Model, Scoring, TimeGrid
 
 DAY_S = 24 * 3600.0
@@ -509,6 +509,8 @@ def default_scoring() -> Scoring:
 class MatsimConfig:
     scoring: Scoring
     end_s: float | None
+    #: qsim flowCapacityFactor: MATSim's sample share of the population (None: not set)
+    flow_capacity_factor: float | None = None
 
 
 def _params(el: Element) -> dict[str, str]:
@@ -520,7 +522,8 @@ def _psets(el: Element, typ: str) -> list[Element]:
 
 
 def read_config(path: Path) -> MatsimConfig:
-    """Scoring parameters and the qsim end time from a MATSim config (v1 or v2)."""
+    """Scoring parameters, the qsim end time and flow capacity factor from a MATSim
+    config (v1 or v2)."""
     path = Path(path)
     root = None
     for ev, el in safexml.iter_elements(path):
@@ -550,15 +553,20 @@ def read_config(path: Path) -> MatsimConfig:
             raise InputError(f"{path} <{where}> <param name='{key}'>: '{d.get(key)}' is not a time; fix the config") from None
 
     modules = {m.get("name"): m for m in root if m.tag == "module"}
-    end_s = None
+    end_s = flow_factor = None
     q = modules.get("qsim")
     if q is not None:
         end_s = tm(_params(q), "endTime", "module name='qsim'")
         if end_s is not None and end_s <= 0:
             end_s = None  # 00:00:00 means "as long as needed"
+        if _params(q).get("flowCapacityFactor", "").strip():
+            flow_factor = num(_params(q), "flowCapacityFactor", 1.0, "module name='qsim'")
+            if flow_factor <= 0:
+                raise InputError(f"{path} <module name='qsim'> <param name='flowCapacityFactor'>: must be positive "
+                                 f"(the sample share, e.g. 0.2); fix the config")
     sm = modules.get("scoring", modules.get("planCalcScore", modules.get("planCalcScoring")))
     if sm is None:
-        return MatsimConfig(default_scoring(), end_s)
+        return MatsimConfig(default_scoring(), end_s, flow_factor)
     wm = f"module name='{sm.get('name')}'"
     sets = _psets(sm, "scoringParameters")
     chosen = sm
@@ -611,6 +619,7 @@ def read_config(path: Path) -> MatsimConfig:
         Scoring(performing=performing, traveling=traveling, late_arrival=late, early_departure=early, waiting=waiting,
                 activities=tuple(acts.values()) if acts else default_scoring().activities),
         end_s,
+        flow_factor,
     )
 
 
@@ -635,21 +644,24 @@ def import_matsim(
     begin_s: float | None = None,
     end_s: float | None = None,
     step_s: float = 60.0,
-    sample_factor: float = 1.0,
+    sample_factor: float | None = None,
     config: Path | None = None,
     route_choice: str = "destination",
 ) -> Model:
     """Build the model of a MATSim scenario.  ``plans=None`` imports the network only
     (a model without agents); ``config`` (default: a ``config.xml`` next to the
-    network) supplies the scoring parameters and the qsim end time."""
+    network) supplies the scoring parameters, the qsim end time and, unless
+    ``sample_factor`` is given, the sample factor (qsim ``flowCapacityFactor``, as
+    MATSim scales a sample's capacities; 1 where unset)."""
     network = Path(network)
     if step_s <= 0:
         raise ConfigError(f"--step {step_s}: the time step must be positive seconds")
-    if not (sample_factor > 0) or not math.isfinite(sample_factor):
-        raise ConfigError(f"--sample-factor {sample_factor}: the sample factor must be a positive number (e.g. 0.2)")
+    check_sample_factor(sample_factor)
     net = read_network(network)
     cfg_path = Path(config) if config is not None else find_config(network)
     cfg = read_config(cfg_path) if cfg_path is not None else MatsimConfig(default_scoring(), None)
+    if sample_factor is None:
+        sample_factor = cfg.flow_capacity_factor or 1.0
     begin = 0.0 if begin_s is None else float(begin_s)
     end = float(end_s) if end_s is not None else (cfg.end_s if cfg.end_s is not None else DAY_S)
     if end <= begin:

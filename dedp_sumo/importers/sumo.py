@@ -65,7 +65,7 @@ from xml.etree.ElementTree import Element
 from dedp_sumo import clock
 from dedp_sumo.errors import ConfigError, DemandError, InputError, NetworkImportError, SignalProgramError
 from dedp_sumo.importers.safexml import is_file, iter_elements
-from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model
+from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model, check_sample_factor
 from dedp_sumo.model.core import VEHICLE_SPACE_M, Location, Model, Scoring, SignalPhase, SignalPlan, TimeGrid
 
 #: saturation flow per car lane when an edge has no ``capacity`` param (veh/s)
@@ -922,14 +922,15 @@ def import_sumo(
     begin_s: float | None = None,
     end_s: float | None = None,
     step_s: float = 60.0,
-    sample_factor: float = 1.0,
+    sample_factor: float | None = None,
     route_choice: str = "destination",
 ) -> Model:
-    """Read a SUMO scenario (see the module docstring for what is modelled how)."""
+    """Read a SUMO scenario (see the module docstring for what is modelled how);
+    ``sample_factor`` None is 1 (SUMO scenarios carry no sample share)."""
     if not (step_s > 0 and math.isfinite(step_s)):
         raise ConfigError(f"--step {step_s}: the time step must be positive seconds")
-    if not (sample_factor > 0 and math.isfinite(sample_factor)):
-        raise ConfigError(f"--sample-factor {sample_factor}: it must be a positive number")
+    check_sample_factor(sample_factor)
+    sample_factor = 1.0 if sample_factor is None else sample_factor
     sc = resolve_scenario(Path(source), routes)
     begin = begin_s if begin_s is not None else sc.begin_s
     end = end_s if end_s is not None else sc.end_s

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections import Counter, defaultdict
 from dataclasses import dataclass, replace
+import math
 from typing import Iterable, Sequence
 
 from dedp_sumo.errors import ConfigError, DemandError, NetworkImportError
@@ -71,6 +72,12 @@ class RawPlan:
 
 def facility_id(activity_type: str, link: str) -> str:
     return f"fac:{activity_type}@{link}"
+
+
+def check_sample_factor(sample_factor: float | None) -> None:
+    """``--sample-factor``: None (the scenario's own) or a positive number."""
+    if sample_factor is not None and not (sample_factor > 0 and math.isfinite(sample_factor)):
+        raise ConfigError(f"--sample-factor {sample_factor}: the sample factor must be a positive number (e.g. 0.2)")
 
 
 def build_model(

@@ -1,25 +1,14 @@
-"""The learned policy as plain tables, and its versioned policy file.
-
-The policy file is self-describing: the configuration, the model it was learned on,
-the tables a replay needs (departure curves, splits, green shares per interval), and
-the torch state to rebuild an NN policy for closed-loop control.
+"""The learned policy as plain tables, and as the document of its policy file
+(:mod:`dedp_sumo.rundir` writes and reads it): the configuration, the model it was
+learned on, the tables a replay needs (departure curves, splits, green shares per
+interval), and the torch state to rebuild an NN policy for closed-loop control.
 """
 from __future__ import annotations
 
-import csv
-import os
 from dataclasses import asdict
-from pathlib import Path
 
 import numpy as np
 import torch
-
-from dedp_sumo import tensorfile
-from dedp_sumo.atomic import atomic_write
-from dedp_sumo.errors import ModelFormatError
-
-POLICY_FORMAT = "dedp-sumo-policy"
-POLICY_VERSION = 1
 
 
 @torch.no_grad()
@@ -55,46 +44,10 @@ def policy_tables(opt, traj=None) -> dict:
     }
 
 
-def save_policy(path: Path, opt, tables: dict, model_file: str) -> None:
-    tensorfile.save(path, {
-        "format": POLICY_FORMAT,
-        "version": POLICY_VERSION,
-        "config": asdict(opt.config),
-        "model_file": model_file,
-        "model_summary": opt.model.summary(),
-        "policy_kind": opt.config.policy,
-        "state_dict": {k: v.cpu() for k, v in opt.policy.state_dict().items()},
-        "tables": tables,
-        "epochs": opt.epoch_index,
-        "value": opt.history[-1]["value"] if opt.history else None,
-    })
+def policy_doc(opt, tables: dict, model_file: str) -> dict:
+    """The optimizer's policy as the policy file holds it (:func:`dedp_sumo.rundir.policy_document`)."""
+    from dedp_sumo.rundir import policy_document
 
-
-def write_training_csv(path: Path, history: list[dict]) -> None:
-    """``training.csv``: ``epoch,value,wall_s`` per epoch (value: total reward per episode)."""
-    with atomic_write(path) as fh:
-        w = csv.writer(fh)
-        w.writerow(["epoch", "value", "wall_s"])
-        for h in history:
-            w.writerow([h["epoch"], repr(h["value"]), f"{h['wall_s']:.4f}"])
-
-
-def write_prediction_csv(path: Path, model, mean: np.ndarray) -> None:
-    """``prediction.csv``: the expected count per location (columns, model order) per
-    time point (rows, ``mean[t]``)."""
-    times = model.time.begin_s + model.time.step_s * np.arange(mean.shape[0])
-    with atomic_write(path) as fh:
-        w = csv.writer(fh)
-        w.writerow(["time_s"] + [l.id for l in model.locations])
-        for t in range(mean.shape[0]):
-            w.writerow([f"{times[t]:g}"] + [f"{x:.6g}" for x in mean[t]])
-
-
-def load_policy(path: str | os.PathLike) -> dict:
-    p = Path(path)
-    doc = tensorfile.load(p, what="policy file", fix="rerun optimize")
-    if not isinstance(doc, dict) or doc.get("format") != POLICY_FORMAT:
-        raise ModelFormatError(f"{p}: not a dedp-sumo policy file; pass the policy.pt of an optimize run")
-    if doc.get("version") != POLICY_VERSION:
-        raise ModelFormatError(f"{p}: policy format version {doc.get('version')} is not supported (this dedp-sumo reads {POLICY_VERSION}); rerun optimize")
-    return doc
+    return policy_document(config=asdict(opt.config), policy_kind=opt.config.policy, tables=tables, model_file=model_file,
+                           model_summary=opt.model.summary(), state_dict=opt.policy.state_dict(), epochs=opt.epoch_index,
+                           value=opt.history[-1]["value"] if opt.history else None)

@@ -153,9 +153,9 @@ def prepare(run_info, scenario: Scenario, work_dir: Path) -> ReplayPlan:
     policy = run_info.output("policy.pt")
     if policy is None:
         raise ConfigError(f"{run_info.run_dir}: no policy.pt; --closed-loop needs the policy file of an optimize run")
-    from dedp_sumo.optim.export import load_policy
+    from dedp_sumo.rundir import read_policy
 
-    load_policy(policy)  # a damaged or refused file ends validate here, not in every worker
+    read_policy(policy)  # a damaged or refused file ends validate here, not in every worker
     model = run_info.model
     own = bool(model.departures) and bool(model.agents) and scenario.has_plans
     route_files = None
@@ -201,7 +201,7 @@ class ClosedLoopController(Controller):
 
         from dedp_sumo.inference.compiled import compile_model
         from dedp_sumo.model.io import load_model
-        from dedp_sumo.optim.export import load_policy
+        from dedp_sumo.rundir import read_policy
         from dedp_sumo.optim.policies import ControlMap, NNPolicy, TablePolicy
 
         torch.set_num_threads(1)
@@ -209,7 +209,7 @@ class ClosedLoopController(Controller):
         self.spec, self.scenario = spec, scenario
         self.interval_s = spec.interval_s
         self.model = model = spec.model if spec.model is not None else load_model(spec.model_file)
-        doc = load_policy(spec.policy_file)
+        doc = read_policy(spec.policy_file)
         cfg = doc["config"]
         self.cm = cm = compile_model(model)
         self.cmap = ControlMap(model, cm, tuple(cfg["controls"]), cfg["route_interval_s"], cfg["signal_interval_s"],

@@ -1,9 +1,7 @@
 """The runnable SUMO scenario behind an ``optimize`` run.
 
-``RUN_DIR/run.json`` names the model file relative to RUN_DIR and by its sha256
-(:func:`model_record`), so a RUN_DIR moved together with its model file, or validated
-from any working directory, still finds it; ``optimize --bundle-model`` keeps a copy
-in RUN_DIR.  The model says where its SUMO scenario is:
+The run's model (:class:`dedp_sumo.rundir.RunDir` finds it) says where its SUMO
+scenario is:
 
 * **SUMO-imported** models carry ``sumo_config`` (relative to the model file, or
   absolute in older files): that ``.sumocfg`` is replayed as the user wrote it.
@@ -21,127 +19,14 @@ model's scaled capacities stand for.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
 from pathlib import Path
 
-from dedp_sumo.atomic import atomic_write
-from dedp_sumo.errors import ConfigError, InputError, ModelFormatError
-from dedp_sumo.filenames import relative_to, sha256_file
+from dedp_sumo.errors import ConfigError, InputError
+from dedp_sumo.filenames import find_path
 from dedp_sumo.importers import safexml
 from dedp_sumo.model.core import Model
-from dedp_sumo.model.io import load_model
 from dedp_sumo.replay.plan import Scenario
-
-
-@dataclass(frozen=True)
-class RunInfo:
-    """What an ``optimize`` RUN_DIR holds, resolved."""
-
-    run_dir: Path
-    model_file: Path
-    model: Model
-    controls: tuple[str, ...]
-    policy_kind: str
-    outputs: tuple[str, ...]
-    meta: dict
-    #: where a bundled model was when the run was optimized (its relative names point from there)
-    model_origin: Path | None = None
-
-    def output(self, name: str) -> Path | None:
-        p = self.run_dir / name
-        return p if p.is_file() else None
-
-    @property
-    def scenario_bases(self) -> tuple[Path, ...]:
-        """Folders the model's relative names (its SUMO or MATSim files) resolve against."""
-        return ((self.model_origin.parent,) if self.model_origin is not None else ()) + (self.model_file.parent,)
-
-
-def _resolve(p: str, *bases: Path, cwd_first: bool = True) -> Path | None:
-    """``p`` as given (absolute, or relative to the working directory), else relative
-    to each of ``bases``: older run.json and model files store paths as the user typed
-    them.  ``cwd_first=False`` tries the working directory last."""
-    path = Path(p)
-    if path.is_absolute():
-        return path if path.exists() else None
-    cands = [b / path for b in bases]
-    cands.insert(0 if cwd_first else len(cands), Path.cwd() / path)
-    for cand in cands:
-        if cand.exists():
-            return cand.resolve()
-    return None
-
-
-def bundled_name(model_file: Path) -> str:
-    """The name of a model file's copy in RUN_DIR (``optimize --bundle-model``)."""
-    return "model.json.gz" if Path(model_file).name.endswith(".gz") else "model.json"
-
-
-def model_record(model_file: Path, run_dir: Path, *, bundle: bool = False) -> dict:
-    """run.json's keys for the model file: its path relative to RUN_DIR and its sha256;
-    with ``bundle`` a copy in RUN_DIR (:func:`bundled_name`) and where it came from."""
-    model_file, run_dir = Path(model_file).resolve(), Path(run_dir)
-    digest = sha256_file(model_file)
-    if not bundle:
-        return {"model_file": relative_to(model_file, run_dir), "model_sha256": digest, "model_bundled": False}
-    dest = run_dir / bundled_name(model_file)
-    origin = relative_to(model_file, run_dir)
-    if dest.resolve() == model_file:  # resumed from the bundled copy itself: keep where it came from
-        try:
-            origin = json.loads((run_dir / "run.json").read_text()).get("model_origin") or origin
-        except (OSError, ValueError):
-            pass
-    elif not (dest.is_file() and sha256_file(dest) == digest):
-        with open(model_file, "rb") as src, atomic_write(dest, "wb") as fh:
-            for block in iter(lambda: src.read(1 << 20), b""):
-                fh.write(block)
-    return {"model_file": dest.name, "model_sha256": digest, "model_bundled": True, "model_origin": origin}
-
-
-def check_model(rj: Path, model_file: Path, digest: str) -> None:
-    """The one-line error for a model file that is not the one a run was optimized on."""
-    actual = sha256_file(model_file)
-    if actual != digest:
-        raise InputError(f"{rj} <model_file>: {model_file} has sha256 {actual}, not the run's {digest}; "
-                         f"give the model file the run was optimized on, or rerun optimize")
-
-
-def _model_path(rj: Path, run_dir: Path, meta: dict) -> tuple[Path, Path | None]:
-    """The model file run.json names (checked against its sha256) and, for a bundled
-    copy, where the original was."""
-    ref, digest = str(meta["model_file"]), meta.get("model_sha256")
-    if not digest:
-        # an older run.json: the path as typed where optimize ran
-        found = _resolve(ref, run_dir, run_dir.parent, run_dir.parent.parent)
-        if found is None:
-            raise ConfigError(f"{rj} <model_file>: '{ref}' not found (tried the working directory and {run_dir}); "
-                              f"run validate from where optimize ran, or rerun optimize to record the model relative to RUN_DIR")
-        return found, None
-    path = Path(ref) if Path(ref).is_absolute() else run_dir / ref
-    if not path.is_file():
-        raise InputError(f"{rj} <model_file>: '{ref}' ({path.resolve()}) not found; put the model file with sha256 {digest} "
-                         f"there (move RUN_DIR together with its model file), or rerun optimize with --bundle-model")
-    check_model(rj, path, digest)
-    origin = meta.get("model_origin") if meta.get("model_bundled") else None
-    return path.resolve(), ((run_dir / origin).resolve() if origin else None)
-
-
-def load_run(run_dir: Path) -> RunInfo:
-    run_dir = Path(run_dir)
-    rj = run_dir / "run.json"
-    if not rj.is_file():
-        raise ConfigError(f"{rj}: not found; pass the RUN_DIR of a finished 'dedp-sumo optimize'")
-    try:
-        meta = json.loads(rj.read_text())
-        meta["model_file"]
-    except (json.JSONDecodeError, KeyError, TypeError) as e:
-        raise ModelFormatError(f"{rj}: unreadable run description ({type(e).__name__}: {e}); rerun optimize") from None
-    model_file, origin = _model_path(rj, run_dir, meta)
-    model = load_model(model_file)
-    cfg = meta.get("config") or {}
-    return RunInfo(run_dir=run_dir.resolve(), model_file=model_file, model=model, controls=tuple(cfg.get("controls") or ()),
-                   policy_kind=str(cfg.get("policy") or "table"), outputs=tuple(meta.get("outputs") or ()), meta=meta,
-                   model_origin=origin)
+from dedp_sumo.rundir import RunDir
 
 
 def _vehicle_ids(route_files) -> set[str]:
@@ -168,8 +53,8 @@ def _matsim_sumocfg(model: Model, model_file: Path, work_dir: Path, bases: tuple
     # import-network was given them, relative to where it ran, which is usually the
     # model file's folder or one of its ancestors)
     bases = tuple(x for b in (bases or (model_file.parent,)) for x in (b, *b.parents))
-    net = _resolve(model.source_files[0], *bases, cwd_first=False)
-    plans = _resolve(model.source_files[1], *bases, cwd_first=False)
+    net = find_path(model.source_files[0], *bases, cwd_first=False)
+    plans = find_path(model.source_files[1], *bases, cwd_first=False)
     if net is None or plans is None:
         missing = model.source_files[0] if net is None else model.source_files[1]
         raise ConfigError(f"{model_file}: its MATSim source '{missing}' is not found (relative to the model file; in older "
@@ -237,6 +122,6 @@ def scenario_for_model(model: Model, model_file: Path, work_dir: Path, bases: tu
 
 def scenario_for_run(run_dir: Path, work_dir: Path) -> Scenario:
     """The scenario that replays RUN_DIR's model in SUMO (see the module docstring)."""
-    info = load_run(run_dir)
+    info = RunDir(run_dir).load()
     return scenario_for_model(info.model, info.model_file, work_dir, info.scenario_bases)
 

@@ -310,10 +310,3 @@ def learned_trips(model: Model, tables: dict, *, departures: bool = True,
 
         assigned = assign_routes(model, split_at, deps)
     return deps, assigned
-
-
-def write_routes_from_tables(model: Model, tables: dict, path: Path, id_map: dict[str, str] | None = None, *,
-                             departures: bool = True, routes: bool = True) -> None:
-    """``routes.rou.xml`` for a policy's tables (see :func:`learned_trips`)."""
-    deps, assigned = learned_trips(model, tables, departures=departures, routes=routes)
-    write_routes(model, deps, assigned, path, id_map)

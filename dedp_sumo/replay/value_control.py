@@ -81,14 +81,14 @@ def marginal_costs(info) -> MarginalCosts:
 
     from dedp_sumo.inference.ep import ep_messages, forward_messages, value_to_go
     from dedp_sumo.optim.driver import EPOptimizer, saved_config
-    from dedp_sumo.optim.export import load_policy
+    from dedp_sumo.rundir import read_policy
     from dedp_sumo.optim.fallback import WithOwnControls, adaptive_signals
 
     model = info.model
     path = info.output("policy.pt")
     if path is None:
         raise ConfigError(f"{info.run_dir}: no policy.pt; the {POLICY_NAME} controller needs the policy of an optimize run")
-    doc = load_policy(path)
+    doc = read_policy(path)
     cfg = saved_config(doc["config"])
     opt = EPOptimizer(model, cfg)
     opt.policy.load_state_dict(doc["state_dict"])

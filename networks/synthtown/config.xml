@@ -12,6 +12,8 @@
 		<param name="startTime" value="00:00:00" />
 		<param name="endTime" value="24:00:00" />
 		<param name="timeStepSize" value="00:01:00" />
+		<param name="flowCapacityFactor" value="0.2" />
+		<param name="storageCapacityFactor" value="0.2" />
 	</module>
 	<module name="scoring">
 		<parameterset type="scoringParameters">
