@@ -20,7 +20,7 @@ import pytest
 
 from dedp_sumo.inference.compiled import compile_model
 from dedp_sumo.inference.ep import Engine, backward_messages, ep_value, forward_messages
-from dedp_sumo.inference.kernel import _binomial_pmf, _binomial_step, event_flows, own_kernels
+from dedp_sumo.inference.kernel import _binomial_pmf, _binomial_step, event_flows, event_tilts, own_kernels
 from dedp_sumo.model.build import RawMovement, RawPlan, build_model
 from dedp_sumo.model.core import Scoring, TimeGrid
 from dedp_sumo.optim.policies import ControlMap, TablePolicy
@@ -285,9 +285,9 @@ def test_marginals_stay_proper_distributions(betas_ep):
     # the kernel is stochastic before the final renormalisation: check the raw step
     for t in range(cm.H):
         al = tr.alphas[t]
-        views = al if betas is None else [x * y / (x * y).sum(-1, keepdim=True) for x, y in zip(al, betas[t])]
+        tilts = None if betas is None else event_tilts(cm, al, betas[t + 1])
         ctrl = pol(t, tr.mean[t], tr.departed[t])
-        flows, leave = event_flows(cm, views, ctrl, eng.dep_of_loc, eng.index)
+        flows, leave = event_flows(cm, al, ctrl, eng.dep_of_loc, eng.index, tilts)
         inflow = torch.zeros(cm.M).index_add(0, cm.dst, flows)
         for b, a, lv in zip(cm.buckets, al, leave):
             sl = slice(b.start, b.stop)

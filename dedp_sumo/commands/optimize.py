@@ -200,6 +200,8 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     doc = {"model_file": model_file, "epochs": opt.epoch_index, "value": opt.history[-1]["value"] if opt.history else None,
            "value_per_agent": (opt.history[-1]["value"] / opt.population) if opt.history else None,
            "reward": opt.reward, "config": asdict(opt.config), "outputs": written}
+    if opt.ep_refreshes:
+        doc["ep_sweeps"] = opt.ep_refreshes  # per message refresh: the sweeps EP ran to converge
     if decision is not None:
         doc["fallback"] = {**decision.to_json(), "omitted": omitted}
     if opt.cycle_search is not None:

@@ -1,10 +1,11 @@
 """Policy evaluation by expectation propagation (paper eqs. 2-3, Algorithm 1).
 
 * :func:`forward_messages` runs the projected kernel forward: alpha_t per location.
-  The neighbour statistics use ``view = alpha x beta`` (normalised) when backward
-  messages are given (EP), and ``alpha`` alone when not (mean field).
+  With backward messages (EP) the step t -> t+1 weighs each side of an event by
+  beta_{t+1} one count away (:func:`dedp_sumo.inference.kernel.event_tilts`); without
+  them (mean field) the neighbours are seen through alpha alone.
 * :func:`backward_messages` runs eq. 3 backwards with each location's own projected
-  kernel: beta_t = q(t) r~_t + T_t beta_{t+1}, where the reward is rescaled into
+  kernel (the one the forward pass used, same views): beta_t = q(t) r~_t + T_t beta_{t+1}, where the reward is rescaled into
   [0, 1] (the duality needs a non-negative reward) and the other components' terms,
   constant in this location's count, are added as in the paper's mixture over (T, m).
 * :func:`ep_value` is the objective (finite horizon, or discounted with the length
@@ -37,6 +38,7 @@ from dedp_sumo.inference.kernel import (
     StepControls,
     backlog_fraction,
     event_flows,
+    event_tilts,
     initial_marginals,
     means,
     propagate,
@@ -214,8 +216,8 @@ class Engine:
         z = torch.zeros(self.n_dep, dtype=flows.dtype, device=flows.device)
         return z.index_add(0, self.dep_events_ctrl, flows[self.dep_events])
 
-    def step(self, alphas, views, ctrl: StepControls):
-        flows, leave = event_flows(self.cm, views, ctrl, self.dep_of_loc, self.index)
+    def step(self, alphas, tilts, ctrl: StepControls):
+        flows, leave = event_flows(self.cm, alphas, ctrl, self.dep_of_loc, self.index, tilts)
         return propagate(self.cm, alphas, flows, leave), flows
 
     def _released(self, alphas: tuple, dep_prob, planned, departed) -> torch.Tensor:
@@ -225,18 +227,19 @@ class Engine:
 
     def _core_eager(self, alphas: tuple, betas: tuple | None, dep_prob, planned, split, green, departed, value, w,
                     act, act_columns, acc: tuple):
-        views = list(alphas) if betas is None else _reweighted(alphas, betas)
+        tilts = None if betas is None else event_tilts(self.cm, list(alphas), list(betas))
         dep_prob = self._released(alphas, dep_prob, planned, departed)
-        new, flows = self.step(list(alphas), views, StepControls(dep_prob, split, green))
+        new, flows = self.step(list(alphas), tilts, StepControls(dep_prob, split, green))
         m = means(self.cm, new)
         departed = departed + self.departed(flows)
         if act is not None:
             acc = act.accumulate(act_columns, m, departed, acc)
         return tuple(new), flows, departed, m, value + (w * m).sum(), tuple(acc)
 
-    def _back_eager(self, alphas: tuple, dep_prob, planned, split, green, departed, beta_next: tuple):
+    def _back_eager(self, alphas: tuple, views: tuple | None, dep_prob, planned, split, green, departed, beta_next: tuple):
         dep_prob = self._released(alphas, dep_prob, planned, departed)
-        flows, leave = event_flows(self.cm, list(alphas), StepControls(dep_prob, split, green), self.dep_of_loc, self.index)
+        tilts = None if views is None else event_tilts(self.cm, list(alphas), list(views))
+        flows, leave = event_flows(self.cm, list(alphas), StepControls(dep_prob, split, green), self.dep_of_loc, self.index, tilts)
         return tuple(propagate_transposed(self.cm, list(alphas), flows, leave, list(beta_next)))
 
     @contextlib.contextmanager
@@ -287,13 +290,10 @@ class Engine:
         if not self._compiled:
             return self._call("core", *args(floats, betas))
         if betas is None:
-            # mean field is EP with beta = 1 (the view alpha * 1, renormalised: alpha to
+            # mean field is EP with beta = 1 (every event weight 1 / sum alpha: 1 to
             # rounding); sharing the EP graph saves compiling a mean-field one, a quarter
             # of the compile time of an EP run, whose first sweep is mean field
-            if self._unit_betas is None:
-                self._unit_betas = tuple(torch.ones(b.stop - b.start, b.size, dtype=self.cm.dtype, device=self.cm.device)
-                                         for b in self.cm.buckets)
-            betas = self._unit_betas
+            betas = self.unit_betas()
         # one compiled graph serves the no-grad sweeps of a message refresh and the
         # differentiable objective: dynamo keys graphs on grad mode and on every input's
         # requires_grad, and a second (inference) graph cost 4-8 s of the ~45 s cold
@@ -308,6 +308,12 @@ class Engine:
             return tuple(x.detach() for x in out[0]), *(x.detach() for x in out[1:5]), tuple(x.detach() for x in out[5])
         return self._call("core", *args([x if x.requires_grad else x.detach().requires_grad_() for x in floats], betas))
 
+    def unit_betas(self) -> tuple:
+        if self._unit_betas is None:
+            self._unit_betas = tuple(torch.ones(b.stop - b.start, b.size, dtype=self.cm.dtype, device=self.cm.device)
+                                     for b in self.cm.buckets)
+        return self._unit_betas
+
     @staticmethod
     def _core_args(floats, n: int, betas, scheduled: bool, w, act, act_columns):
         """``_core_eager``'s arguments from the float inputs (alphas, departures as a
@@ -316,14 +322,19 @@ class Engine:
         return (tuple(alphas), None if betas is None else tuple(betas), None if scheduled else dep, dep if scheduled else None,
                 split, green, departed, value, w, act, act_columns, tuple(acc))
 
-    def back(self, alphas, ctrl: StepControls, beta_next, t: int | None = None, departed: torch.Tensor | None = None):
+    def back(self, alphas, ctrl: StepControls, beta_next, t: int | None = None, departed: torch.Tensor | None = None,
+             views=None):
         """One step of eq. 3 without the reward term: each location's kernel applied to
         beta_{t+1} (``departed``: the departures so far, which a schedule's release rule
-        reads)."""
+        reads; ``views``: the backward messages the forward step weighed its events
+        with, None in mean field)."""
         ctrl = self.timed(ctrl, t)
         planned = None if ctrl.dep_prob is not None else ctrl.planned.contiguous()
         dep_prob = None if planned is not None else ctrl.dep_prob.contiguous()
-        return self._call("back", tuple(alphas), dep_prob, planned, ctrl.split.contiguous(), ctrl.green.contiguous(),
+        if views is None and self._compiled:
+            views = self.unit_betas()  # one graph for both (see core)
+        return self._call("back", tuple(alphas), None if views is None else tuple(views), dep_prob, planned,
+                          ctrl.split.contiguous(), ctrl.green.contiguous(),
                           departed.contiguous() if planned is not None else None, tuple(beta_next))
 
 
@@ -372,16 +383,8 @@ class Trajectory:
     flows: torch.Tensor  # [H, E] expected events per step
     departed: torch.Tensor  # [H+1, n_departures] cumulative expected departures
     value: float
-
-
-def _reweighted(alphas, betas):
-    out = []
-    for a, b in zip(alphas, betas):
-        # normalise beta per location first so alpha*beta cannot underflow
-        v = a * (b / b.amax(-1, keepdim=True).clamp(min=1e-30))
-        z = v.sum(-1, keepdim=True)
-        out.append(torch.where(z > 1e-12, v / z.clamp(min=1e-12), a))
-    return out
+    #: the backward messages the pass weighed its events with (None: mean field)
+    betas: list | None = None
 
 
 def step_controls(policy: Policy, t: int, mean: torch.Tensor, departed: torch.Tensor) -> StepControls:
@@ -397,8 +400,9 @@ def _advance(engine: Engine, policy: Policy, betas, weights, act, t: int, alphas
     """Step t of a forward pass: (alphas, flows, means, departures so far, the
     objective's running value, the activity score's running sums) after it."""
     ctrl = step_controls(policy, t, m, departed)
-    alphas, flows, departed, m, value, acc = engine.core(alphas, betas[t] if betas is not None else None, ctrl, departed, value,
-                                                         weights[t + 1], t, act, acc)
+    # step t -> t+1 weighs its events by beta_{t+1} (ep-notes section 2)
+    alphas, flows, departed, m, value, acc = engine.core(alphas, betas[t + 1] if betas is not None else None, ctrl, departed,
+                                                         value, weights[t + 1], t, act, acc)
     return alphas, flows, m, departed, value, acc
 
 
@@ -425,7 +429,7 @@ def forward_messages(engine: Engine, policy: Policy, betas=None, objective: Obje
     if act:
         value = value + act.total(acc)
     flows = torch.stack(flow_hist) if flow_hist else torch.zeros(0, cm.E, dtype=cm.dtype, device=cm.device)
-    return Trajectory(hist, torch.stack(mean_hist), flows, torch.stack(dep_hist), float(value))
+    return Trajectory(hist, torch.stack(mean_hist), flows, torch.stack(dep_hist), float(value), betas)
 
 
 @torch.no_grad()
@@ -454,14 +458,50 @@ def backward_messages(engine: Engine, policy: Policy, traj: Trajectory, objectiv
     return out
 
 
-def ep_messages(engine: Engine, policy: Policy, objective: Objective | None = None, sweeps: int = 2):
-    """Algorithm 1's inner loop: ``sweeps`` forward-backward sweeps from mean field;
-    the backward messages of the last."""
-    betas = None
-    for _ in range(max(1, sweeps)):
+#: EP sweeps stop when no normalised backward message moves more than this
+EP_TOL = 1e-6
+#: and after this many sweeps whatever the change (a cycle never settles)
+EP_MAX_SWEEPS = 50
+
+
+def message_change(old, new) -> float:
+    """Largest change between two sets of backward messages, each normalised by its
+    largest entry per location and time (the scale the event weights see)."""
+    if old is None:
+        return float("inf")
+    worst = 0.0
+    for bo, bn in zip(old, new):
+        for x, y in zip(bo, bn):
+            nx = x / x.amax(-1, keepdim=True).clamp(min=1e-30)
+            ny = y / y.amax(-1, keepdim=True).clamp(min=1e-30)
+            worst = max(worst, float((nx - ny).abs().max()))
+    return worst
+
+
+@dataclass
+class EPMessages:
+    betas: list
+    sweeps: int  # forward-backward sweeps run
+    change: float  # the last sweep's message_change
+    converged: bool
+
+
+def ep_messages(engine: Engine, policy: Policy, objective: Objective | None = None, sweeps: int | None = None,
+                tol: float = EP_TOL, max_sweeps: int = EP_MAX_SWEEPS, info: bool = False):
+    """Algorithm 1's inner loop: forward-backward sweeps from mean field until the
+    backward messages change less than ``tol`` (``sweeps``: exactly that many
+    instead); the backward messages of the last (with ``info``: an EPMessages)."""
+    betas, change, n = None, float("inf"), 0
+    limit = sweeps if sweeps is not None else max_sweeps
+    while n < max(1, limit):
         traj = forward_messages(engine, policy, betas, objective)
-        betas = backward_messages(engine, policy, traj, objective)
-    return betas
+        new = backward_messages(engine, policy, traj, objective)
+        change = message_change(betas, new)
+        betas, n = new, n + 1
+        if sweeps is None and change < tol:
+            break
+    res = EPMessages(betas, n, change, change < tol)
+    return res if info else betas
 
 
 def _own_recursion(engine: Engine, policy: Policy, traj: Trajectory, own) -> list[list[torch.Tensor]]:
@@ -474,7 +514,8 @@ def _own_recursion(engine: Engine, policy: Policy, traj: Trajectory, own) -> lis
     with engine.settings():
         for t in range(cm.H - 1, -1, -1):
             ctrl = step_controls(policy, t, traj.mean[t], traj.departed[t])
-            nxt = engine.back(traj.alphas[t], ctrl, betas[t + 1], t, traj.departed[t])
+            views = traj.betas[t + 1] if traj.betas is not None else None
+            nxt = engine.back(traj.alphas[t], ctrl, betas[t + 1], t, traj.departed[t], views)
             betas[t] = [own(t, b) + n for b, n in zip(cm.buckets, nxt)]
     return betas
 

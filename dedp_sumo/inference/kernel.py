@@ -20,8 +20,12 @@ location and stays a proper distribution by construction:
   count never exceeds its bound ``K``.
 
 Every expectation is over the marginals (never a rate evaluated at the mean count).
-The *neighbour view* ``q`` used for the statistics is the forward marginal in mean
-field, and the forward x backward reweighted marginal in EP.
+In mean field the neighbours are seen through their forward marginals.  In EP
+(:func:`event_tilts`, ``../shared/design/ep-notes.md`` section 2) each side of an event
+is weighted by its backward message one count away: a sender by ``b(k - 1) / Z``
+("can send one"), a receiver by ``b(y + 1) / Z`` ("can receive one"), with
+``Z = sum_k a(k) b(k)``.  The sender's own departures carry its weight too, so what it
+loses is exactly what its receivers gain.
 """
 from __future__ import annotations
 
@@ -193,13 +197,36 @@ def acceptance(cm: CompiledModel, tables, ix: "EventIndex", j: torch.Tensor, x: 
     return torch.where(x > 0, rho, Ff[last].expand_as(rho))
 
 
-def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, dep_of_loc: torch.Tensor, ix: EventIndex):
-    """Expected events in one step under the neighbour view ``qs``.
+def event_tilts(cm: CompiledModel, alphas: list[torch.Tensor], betas: list[torch.Tensor]):
+    """EP's event-shifted weights per bucket: (send [n, S], receive [n, S]), with
+    ``send(k) = b(k - 1) / Z`` and ``receive(y) = b(y + 1) / Z`` for the backward
+    message ``b = beta_{t+1}`` and ``Z = sum_k a(k) b(k)``.  At the top count ``K`` the
+    receiving weight keeps ``b(K)`` (no state above it).  All ones when b is constant."""
+    out = []
+    for bk, a, be in zip(cm.buckets, alphas, betas):
+        # normalise beta per location first so a * b cannot underflow
+        w = be / be.amax(-1, keepdim=True).clamp(min=1e-30)
+        z = (a * w).sum(-1, keepdim=True)
+        ok = z > 1e-12
+        z = z.clamp(min=1e-12)
+        k = torch.arange(bk.size, device=a.device)
+        up = torch.minimum(k[None, :] + 1, bk.K[:, None]).expand(a.shape[0], bk.size)
+        down = torch.cat([w[:, :1], w[:, :-1]], -1)
+        one = torch.ones_like(w)
+        out.append((torch.where(ok, down / z, one), torch.where(ok, w.gather(1, up) / z, one)))
+    return out
+
+
+def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, dep_of_loc: torch.Tensor, ix: EventIndex,
+                tilts=None):
+    """Expected events in one step from the forward marginals ``qs`` (and, in EP,
+    the event-shifted weights ``tilts`` of :func:`event_tilts`).
 
     The acceptance of a movement into link j is conditioned on the sender's own count
     k: ``rho_v(k) = E_q[min(1, R_j(Y) / (D_j - d_v + d_v(k)))]``, so a lone sender
     feels exactly the congestion it causes.  Returns (flows [E], and per bucket the
-    expected departures given the own count, [n, S]).
+    expected departures given the own count, [n, S]); the flows are the departures
+    weighted by the senders' marginals, so population is conserved.
     """
     p_dep = departure_probability(cm, ctrl.dep_prob, dep_of_loc)
     dev, dt = qs[0].device, qs[0].dtype
@@ -215,16 +242,20 @@ def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, d
             capv = (g[ev] * cm.cap_step[cm.src[ev]].clamp(max=1e12))[:, None]
             d = torch.where(sg[:, None], torch.minimum(d, capv), d)
         tabs.append(d)
-        dem = dem.index_put((ev,), (q[loc] * d).sum(-1))
+        qd = q if tilts is None else q * tilts[len(tabs) - 1][0]  # the sender as "can send one"
+        dem = dem.index_put((ev,), (qd[loc] * d).sum(-1))
     D = torch.zeros(cm.M, dtype=dt, device=dev).index_add(0, cm.dst, dem)
-    accept = acceptance_tables(cm, qs, ix) if ix.accept_impl == "prefix" else None
+    # receivers as "can receive one": unnormalised views whose mass is the notes' I_m
+    qr = qs if tilts is None else [q * r for q, (_, r) in zip(qs, tilts)]
+    recv_mass = None if tilts is None else torch.cat([q.sum(-1) for q in qr])
+    accept = acceptance_tables(cm, qr, ix) if ix.accept_impl == "prefix" else None
     Q = None
     if accept is None:
         S = ix.link_size
-        Q = torch.cat([torch.nn.functional.pad(q, (0, S - b.size)) if b.size <= S else q[:, :S] for b, q in zip(cm.buckets, qs)])
+        Q = torch.cat([torch.nn.functional.pad(q, (0, S - b.size)) if b.size <= S else q[:, :S] for b, q in zip(cm.buckets, qr)])
     flows = torch.zeros(cm.E, dtype=dt, device=dev)
     leave = []
-    for b, q, ev, loc, tl, d in zip(cm.buckets, qs, ix.events, ix.local, ix.to_link, tabs):
+    for i, (b, q, ev, loc, tl, d) in enumerate(zip(cm.buckets, qs, ix.events, ix.local, ix.to_link, tabs)):
         acc = d
         if tl.numel():
             e, j = ev[tl], cm.dst[ev[tl]]
@@ -240,6 +271,18 @@ def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, d
             if interp is not None:
                 rho = rho @ interp[1]
             acc = d.index_put((tl,), d[tl] * rho)
+        if tilts is not None:
+            # a receiver without a receiving limit (a facility) still weighs the event
+            # by its "can receive one" mass I_j (a link's acceptance view carries it)
+            fac = ~cm.is_link[cm.dst[ev]]
+            if bool(fac.any()):
+                acc = torch.where(fac[:, None], acc * recv_mass[cm.dst[ev]][:, None], acc)
+            # the sender's own departures carry its send weight (its loss is then the
+            # receivers' gain), capped so that no more than k of k leave
+            k = torch.arange(b.size, device=dev, dtype=dt)
+            raw = torch.zeros(b.stop - b.start, b.size, dtype=dt, device=dev).index_add(0, loc, acc)
+            f = torch.minimum(tilts[i][0], k[None, :] / raw.clamp(min=1e-30))
+            acc = acc * f[loc]
         flows = flows.index_put((ev,), (q[loc] * acc).sum(-1))
         leave.append(torch.zeros(b.stop - b.start, b.size, dtype=dt, device=dev).index_add(0, loc, acc))
     return flows, leave

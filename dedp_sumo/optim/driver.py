@@ -58,7 +58,10 @@ class OptimizeConfig:
     em_relaxation: float = 2.0  # the paper used 5 (SynthTown) and 2 (Berlin)
     inference: str = "ep"  # "ep" (forward x backward reweighting) | "meanfield"
     ep_refresh: int = 10  # epochs between backward-message refreshes
-    ep_sweeps: int = 2  # forward-backward sweeps per refresh (Algorithm 1's inner loop)
+    #: forward-backward sweeps per refresh (Algorithm 1's inner loop): None runs them
+    #: until no backward message moves more than ep_tol (inference.ep.ep_messages)
+    ep_sweeps: int | None = None
+    ep_tol: float = 1e-6
     objective: str = "finite"
     gamma: float = 1.0
     #: "linear" (presence in activity windows, the paper's reward) or "durations"
@@ -206,6 +209,8 @@ class EPOptimizer:
                 raise ConfigError("--method em re-estimates table rates; use --policy table (or --method adam for nn)")
             self._sig_opt = torch.optim.Adam([self.policy.sig, self.policy.off], lr=lr)
         self.betas = None
+        #: per message refresh: its epoch, the EP sweeps it ran, their last change
+        self.ep_refreshes: list[dict] = []
         self.refresh_snapshot = None
         #: what search_cycles valued (cycle control only): factors, values, the chosen one
         self.cycle_search: dict | None = None
@@ -228,7 +233,10 @@ class EPOptimizer:
         current policy alone, so a resumed run recomputes them bit for bit."""
         if self.config.inference != "ep":
             return
-        self.betas = ep_messages(self.engine, self.policy, self.objective, self.config.ep_sweeps)
+        res = ep_messages(self.engine, self.policy, self.objective, self.config.ep_sweeps, tol=self.config.ep_tol, info=True)
+        self.betas = res.betas
+        self.ep_refreshes.append({"epoch": self.epoch_index, "sweeps": res.sweeps, "change": res.change,
+                                  "converged": res.converged})
         self.refresh_snapshot = {"epoch": self.epoch_index, "policy": {k: v.detach().clone() for k, v in self.policy.state_dict().items()}}
 
     # -- improvement -------------------------------------------------------------

@@ -89,7 +89,7 @@ def marginal_costs(info) -> MarginalCosts:
     policy = WithOwnControls(opt, fallen) if fallen or adaptive_signals(model) else opt.policy
     eng, obj, cm = opt.engine, opt.objective, opt.cm
     with torch.no_grad():
-        betas = ep_messages(eng, policy, obj, cfg.ep_sweeps) if cfg.inference == "ep" else None
+        betas = ep_messages(eng, policy, obj, cfg.ep_sweeps, tol=cfg.ep_tol) if cfg.inference == "ep" else None
         traj = forward_messages(eng, policy, betas, obj)
         values = value_to_go(eng, policy, traj, obj)
     links = list(model.road_links)
