@@ -27,7 +27,7 @@ from dedp_sumo.optim.policies import ControlMap, TablePolicy
 from dedp_sumo.simulate.dynamics import OpenLoopTable, as_policy, transition_log_prob
 from dedp_sumo.simulate.exact import exact_chain
 
-from models import chain_model, link, parallel_routes_model, signal_model, trips
+from models import chain_model, diverge_model, link, parallel_routes_model, signal_model, trips
 
 F64 = torch.float64
 
@@ -40,18 +40,6 @@ def setup(model, dtype=F64, controls=("departures", "routes", "signals")):
     cmap = ControlMap(model, cm, controls, route_interval_s=1e9, signal_interval_s=1e9,
                       departure_interval_s=5 * model.time.step_s)
     return cm, eng, cmap
-
-
-def diverge_model(n1=2, n2=1, steps=30, step_s=1.0, cap=(1000.0,) * 4, storage=1000.0,
-                  length=(10.0, 20.0, 20.0, 10.0), speed=(2.0, 4.0, 2.0, 2.0)):
-    """o -> in -> {r1, r2} -> out -> d (M = 6): n1 agents planned via r1, n2 via r2."""
-    ids = ("in", "r1", "r2", "out")
-    links = [link(i, length[j], speed[j], cap[j], storage=storage) for j, i in enumerate(ids)]
-    mv = [RawMovement("in", "r1"), RawMovement("in", "r2"), RawMovement("r1", "out"), RawMovement("r2", "out")]
-    plans = trips(n1, ["in", "r1", "out"]) + [RawPlan(f"u{i}", p.activities, p.legs)
-                                              for i, p in enumerate(trips(n2, ["in", "r2", "out"]))]
-    return build_model(name="diverge", source_format="test", source_files=["diverge"], links=links, movements=mv,
-                       plans=plans, signals=[], time=TimeGrid(0.0, step_s, steps), scoring=Scoring())
 
 
 def linear_chain():

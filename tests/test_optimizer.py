@@ -15,14 +15,18 @@ from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
 from models import parallel_routes_model, signal_model
 
 REPO = Path(__file__).resolve().parents[1]
+#: EP's sweep tolerance here: the optima are checked to 5%, and the default 1e-6 runs
+#: twice the sweeps for no visible change
+EP_TOL = 1e-3
 
 
-def test_two_parallel_routes_split_matches_analytic_optimum():
+@pytest.mark.parametrize("inference", ["meanfield", "ep"])
+def test_two_parallel_routes_split_matches_analytic_optimum(inference):
     # Routes of equal length, capacities 0.2 and 0.1 veh/s, 60 vehicles released at
     # once: total delay is minimal when both queues empty together, i.e. each route
     # carries a share proportional to its capacity (2/3 on the faster one).
     m = parallel_routes_model(n_agents=60, cap_fast=0.2, cap_slow=0.1, steps=40, step_s=15.0)
-    opt = EPOptimizer(m, OptimizeConfig(controls=("routes",), route_interval_s=1e9, epochs=40, lr=0.3, inference="meanfield"))
+    opt = EPOptimizer(m, OptimizeConfig(controls=("routes",), route_interval_s=1e9, epochs=40, lr=0.3, inference=inference, ep_tol=EP_TOL))
     before = opt.evaluate().value
     opt.run()
     tr = opt.evaluate()
@@ -33,12 +37,13 @@ def test_two_parallel_routes_split_matches_analytic_optimum():
     assert abs(share - 2 / 3) <= 0.05 * (2 / 3), share
 
 
-def test_signal_green_split_matches_analytic_optimum():
+@pytest.mark.parametrize("inference", ["meanfield", "ep"])
+def test_signal_green_split_matches_analytic_optimum(inference):
     # Two queues of 40 and 20 vehicles share one signal (equal saturation flow).  With
     # constant green shares g and G-g the total delay is n_a^2/(2 g s) + n_b^2/(2 (G-g) s),
     # minimal at g/G = n_a/(n_a+n_b) = 2/3.
     m = signal_model(n_a=40, n_b=20, steps=40, step_s=15.0)
-    opt = EPOptimizer(m, OptimizeConfig(controls=("signals",), signal_interval_s=1e9, epochs=40, lr=0.3, inference="meanfield"))
+    opt = EPOptimizer(m, OptimizeConfig(controls=("signals",), signal_interval_s=1e9, epochs=40, lr=0.3, inference=inference, ep_tol=EP_TOL))
     before = opt.evaluate().value
     opt.run()
     opt.policy.begin_pass()
@@ -158,10 +163,11 @@ def test_neural_policy_improves_on_the_signal_problem(objective):
     assert max(vals[-3:]) > vals[0] + 0.3, vals
 
 
-def test_em_step_improves_monotonically_towards_the_optimum():
+@pytest.mark.parametrize("inference", ["meanfield", "ep"])
+def test_em_step_improves_monotonically_towards_the_optimum(inference):
     m = parallel_routes_model(steps=40, step_s=15.0)
     opt = EPOptimizer(m, OptimizeConfig(controls=("routes", "departures"), route_interval_s=1e9, epochs=15, method="em",
-                                        em_relaxation=20.0, inference="meanfield"))
+                                        em_relaxation=20.0, inference=inference, ep_tol=EP_TOL))
     opt.run()
     vals = [h["value"] for h in opt.history]
     assert all(b > a for a, b in zip(vals, vals[1:])), vals  # measured -19.93 -> -18.15
