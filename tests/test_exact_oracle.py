@@ -19,7 +19,7 @@ import torch
 import pytest
 
 from dedp_sumo.inference.compiled import compile_model
-from dedp_sumo.inference.ep import Engine, backward_messages, ep_value, forward_messages
+from dedp_sumo.inference.ep import Engine, backward_messages, ep_messages, ep_value, forward_messages
 from dedp_sumo.inference.kernel import _binomial_pmf, _binomial_step, event_flows, event_tilts, own_kernels
 from dedp_sumo.model.build import RawMovement, RawPlan, build_model
 from dedp_sumo.model.core import Scoring, TimeGrid
@@ -186,18 +186,32 @@ def _grads(model, dep, betas_ep: bool):
     g_ex = flat_grad(pol).clone()
     pol.zero_grad()
     P = as_policy(pol)
-    betas = backward_messages(eng, P, forward_messages(eng, P)) if betas_ep else None
+    betas = ep_messages(eng, P) if betas_ep else None
     ep_value(eng, P, betas=betas).backward()
     return g_ex, flat_grad(pol).clone()
 
 
+#: the model's gradient against the exact chain's (measured, mean field / EP: cosines
+#: 1.00000 / 0.99999 chain, 1.00000 / 0.99998 diverge, 0.99998 / 0.99998 signal; norm
+#: of the difference 0.3-4.7% of the exact one's).  A gradient with one of its larger
+#: components' sign wrong scores below 0.999 (checked in the test).
+GRAD_COSINE, GRAD_REL = 0.999, 0.1
+
+
 def _assert_same_direction(g_ex, g_ep, label):
     cos = cosine(g_ex, g_ep)
+    rel = float((g_ep - g_ex).norm() / g_ex.norm())
     big = g_ex.abs() > 0.05 * g_ex.abs().max()  # "not ~0": 5% of the largest component
     agree = torch.sign(g_ex[big]) == torch.sign(g_ep[big])
-    print(f"\n{label}: cosine(EP, exact gradient) = {cos:.4f}, signs agree on {int(agree.sum())}/{int(big.sum())}")
-    assert cos > 0.9
+    print(f"\n{label}: cosine(model, exact gradient) = {cos:.6f}, |difference| / |exact| = {rel:.4f}, "
+          f"signs agree on {int(agree.sum())}/{int(big.sum())}")
+    assert cos > GRAD_COSINE and rel < GRAD_REL
     assert bool(agree.all()), (g_ex, g_ep)
+    # the tolerance tells a wrong gradient: the second-largest component with its sign flipped
+    wrong = g_ep.clone()
+    i = int(g_ep.abs().argsort()[-2])
+    wrong[i] = -wrong[i]
+    assert cosine(g_ex, wrong) < GRAD_COSINE
 
 
 @pytest.mark.parametrize("name", list(GRAD_CASES))
@@ -216,17 +230,22 @@ def test_route_gradient_sign_receiving_limited():
 @pytest.mark.parametrize("kind", ["open", "table"])
 @pytest.mark.parametrize("betas_ep", [False, True], ids=["meanfield", "ep"])
 def test_ep_gradient_matches_finite_differences(kind, betas_ep):
-    """autograd of ep_value (checkpointed) = central differences of ep_value in float64.
-    h = 1e-6: truncation ~1e-12 relative, rounding ~1e-16 * |V| / h ~ 1e-11; the
-    tolerance 1e-3 relative (to the largest component) leaves room for a kink of min()."""
+    """autograd of ep_value (checkpointed) = central differences of ep_value in float64,
+    to 1e-6 relative (to the largest component).  h = 1e-5: truncation ~h^2 ~ 1e-10
+    relative, rounding ~1e-16 / h ~ 1e-11 (measured with EP: 4e-10 open loop, 1.3e-9
+    table).  Under EP the converged messages really move the views: the value differs
+    from mean field's by 6%."""
     model = diverge_model(cap=(1000.0, 0.3, 0.6, 1000.0), steps=20)
     cm, eng, cmap = setup(model)
     pol = OpenLoopTable(cmap, 0.3) if kind == "open" else TablePolicy(cmap)
     P = policy_for(pol)
-    betas = backward_messages(eng, P, forward_messages(eng, P)) if betas_ep else None
+    betas = ep_messages(eng, P) if betas_ep else None
+    if betas_ep:
+        v_mf, v_ep = float(ep_value(eng, P).detach()), float(ep_value(eng, P, betas=betas).detach())
+        assert abs(v_ep - v_mf) > 0.01 * abs(v_mf)
     ep_value(eng, P, betas=betas, chunk=7).backward()  # chunk 7: several checkpoint segments
     g = flat_grad(pol)
-    fd, h = [], 1e-6
+    fd, h = [], 1e-5
     with torch.no_grad():
         for p in [p for p in pol.parameters() if p.requires_grad]:
             for i in range(p.numel()):
@@ -240,7 +259,7 @@ def test_ep_gradient_matches_finite_differences(kind, betas_ep):
     fd = torch.tensor(fd, dtype=F64)
     err = float((g - fd).abs().max() / fd.abs().max())
     print(f"\n{kind}/{'ep' if betas_ep else 'mf'}: max |autograd - FD| / max |FD| = {err:.2e}")
-    assert err < 1e-3
+    assert err < 1e-6
 
 
 # ----------------------------------------------------------------------------- marginals
