@@ -274,9 +274,9 @@ def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, d
         if tilts is not None:
             # a receiver without a receiving limit (a facility) still weighs the event
             # by its "can receive one" mass I_j (a link's acceptance view carries it)
+            # (no Python branch on the mask: it would break the compiled graph)
             fac = ~cm.is_link[cm.dst[ev]]
-            if bool(fac.any()):
-                acc = torch.where(fac[:, None], acc * recv_mass[cm.dst[ev]][:, None], acc)
+            acc = torch.where(fac[:, None], acc * recv_mass[cm.dst[ev]][:, None], acc)
             # the sender's own departures carry its send weight (its loss is then the
             # receivers' gain), capped so that no more than k of k leave
             k = torch.arange(b.size, device=dev, dtype=dt)
