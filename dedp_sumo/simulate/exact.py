@@ -50,6 +50,12 @@ class ExactResult:
     departed: torch.Tensor  # [H+1, n_dep] exact expected cumulative departures
     value: torch.Tensor  # scalar: sum_t w_t sum_m reward[m, t] E[x_m,t] (differentiable)
     open_loop: bool
+    #: the transition table: row i goes from state rows_from[i] to rows_to[i] with
+    #: rows_events[i] events per event type, with probability rows_prob[t][i] at step t
+    rows_from: torch.Tensor | None = None
+    rows_to: torch.Tensor | None = None
+    rows_events: torch.Tensor | None = None
+    rows_prob: list | None = None
 
     def marginals(self, t: int, m: int) -> torch.Tensor:
         """The exact marginal P(x_m = k) at time t, k = 0..max count."""
@@ -240,7 +246,7 @@ def exact_chain(cm: CompiledModel, engine: Engine, policy, objective: Objective 
     p[0] = 1.0
     probs = [p]
     value = wt[0] * (reward[:, 0] * (p @ X)).sum()
-    flows = []
+    flows, step_rows = [], []
     for t in range(cm.H):
         if ol is not None:
             ctrl = _as_double(ol(t))
@@ -261,6 +267,7 @@ def exact_chain(cm: CompiledModel, engine: Engine, policy, objective: Objective 
         stay_rows = (1 - r.pi)[fr]
         pr = COEF * torch.pow(q_rows, N).prod(-1) * torch.pow(stay_rows, STAY).prod(-1)
         mass = p[fr] * pr
+        step_rows.append(pr)
         p = torch.zeros(S, dtype=DT, device=dev).index_add(0, to, mass)
         flows.append((mass[:, None] * NF).sum(0))
         probs.append(p)
@@ -272,4 +279,62 @@ def exact_chain(cm: CompiledModel, engine: Engine, policy, objective: Objective 
     dep_flow = torch.zeros(F.shape[0], n_dep, dtype=DT, device=dev).index_add(1, engine.dep_events_ctrl, F[:, engine.dep_events])
     departed = torch.cat([torch.zeros(1, n_dep, dtype=DT, device=dev), torch.cumsum(dep_flow, 0)])
     return ExactResult(states=X, departed_states=Dp, probs=P, mean=mean, var=var, flows=F, departed=departed,
-                       value=value, open_loop=ol is not None)
+                       value=value, open_loop=ol is not None, rows_from=fr, rows_to=to, rows_events=NF,
+                       rows_prob=step_rows)
+
+
+@dataclass
+class ExactPosterior:
+    """The reward-weighted posterior of the planning-as-inference view, with the
+    reward rescaled into [0, 1] exactly as :func:`dedp_sumo.inference.ep.backward_messages`
+    rescales it, so ``alpha_t^m * beta_t^m`` of EP approximates ``marginals``."""
+
+    V: torch.Tensor  # [H+1, S] value-to-go of the rescaled reward, V_t = r~_t + P_t V_{t+1}
+    value: torch.Tensor  # scalar: alpha_0 . V_0 (the rescaled value)
+    mean: torch.Tensor  # [H+1, M] E_{q_t}[x_m], q_t(x) proportional to alpha_t(x) V_t(x)
+    marginal_value: list  # [H+1] x [M] tensors: E[V_t | x_m = k], the exact beta_t^m(k)
+    events: torch.Tensor  # [H, E] E_q[N_v] at step t: sum alpha_t P n_v V_{t+1} / sum alpha_{t+1} V_{t+1}
+    lo: float
+    span: float
+
+
+@torch.no_grad()
+def exact_posterior(cm: CompiledModel, ex: ExactResult, objective: Objective | None = None) -> ExactPosterior:
+    """The exact posterior of :class:`ExactResult` ``ex`` (open or closed loop): the
+    same rescaled reward (lo, span over the whole [M, H+1] table, step weights
+    q(t) = w_t / sum w) as the backward messages, a linear reward in the counts."""
+    obj = objective or Objective()
+    dev = ex.probs.device
+    wt = obj.weights(cm.H, dev, DT)
+    reward = cm.reward.to(DT).to(dev)
+    lo, hi = float(reward.min()), float(reward.max())
+    span = hi - lo if hi > lo else 1.0
+    q_t = wt / wt.sum()
+    X = ex.states
+    R = (X @ ((reward - lo) / span)) * q_t[None, :]  # [S, H+1]
+    P = ex.probs.detach()
+    S = X.shape[0]
+    V = [None] * (cm.H + 1)
+    V[cm.H] = R[:, cm.H]
+    events = [None] * cm.H
+    for t in range(cm.H - 1, -1, -1):
+        pr = ex.rows_prob[t].detach()
+        to_v = pr * V[t + 1][ex.rows_to]
+        V[t] = R[:, t] + torch.zeros(S, dtype=DT, device=dev).index_add(0, ex.rows_from, to_v)
+        w = P[t][ex.rows_from] * to_v
+        events[t] = (w[:, None] * ex.rows_events).sum(0) / w.sum().clamp(min=1e-300)
+    V = torch.stack(V)
+    q = P * V
+    q = q / q.sum(1, keepdim=True).clamp(min=1e-300)
+    mean = q @ X
+    marg = []
+    for t in range(cm.H + 1):
+        row = []
+        for m in range(cm.M):
+            k = X[:, m].long()
+            num = torch.zeros(int(k.max()) + 1, dtype=DT, device=dev).index_add(0, k, P[t] * V[t])
+            den = torch.zeros(int(k.max()) + 1, dtype=DT, device=dev).index_add(0, k, P[t])
+            row.append(num / den.clamp(min=1e-300))
+        marg.append(row)
+    E = torch.stack(events) if events else torch.zeros(0, cm.E, dtype=DT, device=dev)
+    return ExactPosterior(V=V, value=(P[0] * V[0]).sum(), mean=mean, marginal_value=marg, events=E, lo=lo, span=span)
