@@ -19,15 +19,15 @@ import torch
 import pytest
 
 from dedp_sumo.inference.compiled import compile_model
-from dedp_sumo.inference.ep import Engine, backward_messages, ep_value, forward_messages
-from dedp_sumo.inference.kernel import _binomial_pmf, _binomial_step, event_flows, own_kernels
+from dedp_sumo.inference.ep import Engine, backward_messages, ep_messages, ep_value, forward_messages
+from dedp_sumo.inference.kernel import _binomial_pmf, _binomial_step, event_flows, event_tilts, own_kernels
 from dedp_sumo.model.build import RawMovement, RawPlan, build_model
 from dedp_sumo.model.core import Scoring, TimeGrid
 from dedp_sumo.optim.policies import ControlMap, TablePolicy
 from dedp_sumo.simulate.dynamics import OpenLoopTable, as_policy, transition_log_prob
 from dedp_sumo.simulate.exact import exact_chain
 
-from models import chain_model, link, parallel_routes_model, signal_model, trips
+from models import chain_model, diverge_model, link, parallel_routes_model, signal_model, trips
 
 F64 = torch.float64
 
@@ -40,18 +40,6 @@ def setup(model, dtype=F64, controls=("departures", "routes", "signals")):
     cmap = ControlMap(model, cm, controls, route_interval_s=1e9, signal_interval_s=1e9,
                       departure_interval_s=5 * model.time.step_s)
     return cm, eng, cmap
-
-
-def diverge_model(n1=2, n2=1, steps=30, step_s=1.0, cap=(1000.0,) * 4, storage=1000.0,
-                  length=(10.0, 20.0, 20.0, 10.0), speed=(2.0, 4.0, 2.0, 2.0)):
-    """o -> in -> {r1, r2} -> out -> d (M = 6): n1 agents planned via r1, n2 via r2."""
-    ids = ("in", "r1", "r2", "out")
-    links = [link(i, length[j], speed[j], cap[j], storage=storage) for j, i in enumerate(ids)]
-    mv = [RawMovement("in", "r1"), RawMovement("in", "r2"), RawMovement("r1", "out"), RawMovement("r2", "out")]
-    plans = trips(n1, ["in", "r1", "out"]) + [RawPlan(f"u{i}", p.activities, p.legs)
-                                              for i, p in enumerate(trips(n2, ["in", "r2", "out"]))]
-    return build_model(name="diverge", source_format="test", source_files=["diverge"], links=links, movements=mv,
-                       plans=plans, signals=[], time=TimeGrid(0.0, step_s, steps), scoring=Scoring())
 
 
 def linear_chain():
@@ -198,18 +186,32 @@ def _grads(model, dep, betas_ep: bool):
     g_ex = flat_grad(pol).clone()
     pol.zero_grad()
     P = as_policy(pol)
-    betas = backward_messages(eng, P, forward_messages(eng, P)) if betas_ep else None
+    betas = ep_messages(eng, P) if betas_ep else None
     ep_value(eng, P, betas=betas).backward()
     return g_ex, flat_grad(pol).clone()
 
 
+#: the model's gradient against the exact chain's (measured, mean field / EP: cosines
+#: 1.00000 / 0.99999 chain, 1.00000 / 0.99998 diverge, 0.99998 / 0.99998 signal; norm
+#: of the difference 0.3-4.7% of the exact one's).  A gradient with one of its larger
+#: components' sign wrong scores below 0.999 (checked in the test).
+GRAD_COSINE, GRAD_REL = 0.999, 0.1
+
+
 def _assert_same_direction(g_ex, g_ep, label):
     cos = cosine(g_ex, g_ep)
+    rel = float((g_ep - g_ex).norm() / g_ex.norm())
     big = g_ex.abs() > 0.05 * g_ex.abs().max()  # "not ~0": 5% of the largest component
     agree = torch.sign(g_ex[big]) == torch.sign(g_ep[big])
-    print(f"\n{label}: cosine(EP, exact gradient) = {cos:.4f}, signs agree on {int(agree.sum())}/{int(big.sum())}")
-    assert cos > 0.9
+    print(f"\n{label}: cosine(model, exact gradient) = {cos:.6f}, |difference| / |exact| = {rel:.4f}, "
+          f"signs agree on {int(agree.sum())}/{int(big.sum())}")
+    assert cos > GRAD_COSINE and rel < GRAD_REL
     assert bool(agree.all()), (g_ex, g_ep)
+    # the tolerance tells a wrong gradient: the second-largest component with its sign flipped
+    wrong = g_ep.clone()
+    i = int(g_ep.abs().argsort()[-2])
+    wrong[i] = -wrong[i]
+    assert cosine(g_ex, wrong) < GRAD_COSINE
 
 
 @pytest.mark.parametrize("name", list(GRAD_CASES))
@@ -228,17 +230,22 @@ def test_route_gradient_sign_receiving_limited():
 @pytest.mark.parametrize("kind", ["open", "table"])
 @pytest.mark.parametrize("betas_ep", [False, True], ids=["meanfield", "ep"])
 def test_ep_gradient_matches_finite_differences(kind, betas_ep):
-    """autograd of ep_value (checkpointed) = central differences of ep_value in float64.
-    h = 1e-6: truncation ~1e-12 relative, rounding ~1e-16 * |V| / h ~ 1e-11; the
-    tolerance 1e-3 relative (to the largest component) leaves room for a kink of min()."""
+    """autograd of ep_value (checkpointed) = central differences of ep_value in float64,
+    to 1e-6 relative (to the largest component).  h = 1e-5: truncation ~h^2 ~ 1e-10
+    relative, rounding ~1e-16 / h ~ 1e-11 (measured with EP: 4e-10 open loop, 1.3e-9
+    table).  Under EP the converged messages really move the views: the value differs
+    from mean field's by 6%."""
     model = diverge_model(cap=(1000.0, 0.3, 0.6, 1000.0), steps=20)
     cm, eng, cmap = setup(model)
     pol = OpenLoopTable(cmap, 0.3) if kind == "open" else TablePolicy(cmap)
     P = policy_for(pol)
-    betas = backward_messages(eng, P, forward_messages(eng, P)) if betas_ep else None
+    betas = ep_messages(eng, P) if betas_ep else None
+    if betas_ep:
+        v_mf, v_ep = float(ep_value(eng, P).detach()), float(ep_value(eng, P, betas=betas).detach())
+        assert abs(v_ep - v_mf) > 0.01 * abs(v_mf)
     ep_value(eng, P, betas=betas, chunk=7).backward()  # chunk 7: several checkpoint segments
     g = flat_grad(pol)
-    fd, h = [], 1e-6
+    fd, h = [], 1e-5
     with torch.no_grad():
         for p in [p for p in pol.parameters() if p.requires_grad]:
             for i in range(p.numel()):
@@ -252,7 +259,7 @@ def test_ep_gradient_matches_finite_differences(kind, betas_ep):
     fd = torch.tensor(fd, dtype=F64)
     err = float((g - fd).abs().max() / fd.abs().max())
     print(f"\n{kind}/{'ep' if betas_ep else 'mf'}: max |autograd - FD| / max |FD| = {err:.2e}")
-    assert err < 1e-3
+    assert err < 1e-6
 
 
 # ----------------------------------------------------------------------------- marginals
@@ -285,9 +292,9 @@ def test_marginals_stay_proper_distributions(betas_ep):
     # the kernel is stochastic before the final renormalisation: check the raw step
     for t in range(cm.H):
         al = tr.alphas[t]
-        views = al if betas is None else [x * y / (x * y).sum(-1, keepdim=True) for x, y in zip(al, betas[t])]
+        tilts = None if betas is None else event_tilts(cm, al, betas[t + 1])
         ctrl = pol(t, tr.mean[t], tr.departed[t])
-        flows, leave = event_flows(cm, views, ctrl, eng.dep_of_loc, eng.index)
+        flows, leave = event_flows(cm, al, ctrl, eng.dep_of_loc, eng.index, tilts)
         inflow = torch.zeros(cm.M).index_add(0, cm.dst, flows)
         for b, a, lv in zip(cm.buckets, al, leave):
             sl = slice(b.start, b.stop)
