@@ -182,13 +182,17 @@ def test_compile_decision_counts_the_support_buckets(monkeypatch):
 
     from dedp_sumo.inference.ep import _want_compile
 
-    monkeypatch.delenv("DEDP_COMPILE", raising=False)
+    from dedp_sumo.inference.options import EngineOptions
+
+    auto, on, off = EngineOptions(), EngineOptions(compile=True), EngineOptions(compile=False)
     cm = lambda entries, H, n: SimpleNamespace(kernel_entries=entries, H=H, buckets=[None] * n)
-    assert not _want_compile(cm(110_499, 50, 13), None)
-    assert _want_compile(cm(110_499, 50, 2), None)
-    assert _want_compile(cm(59_951, 1440, 2), None) and _want_compile(cm(239_504, 720, 6), None)
-    assert not _want_compile(cm(1000, 1440, 2), None)  # unit-test size
-    assert _want_compile(cm(1000, 10, 1), True) and not _want_compile(cm(10**6, 1440, 2), False)
+    assert not _want_compile(cm(110_499, 50, 13), auto)
+    assert _want_compile(cm(110_499, 50, 2), auto)
+    assert _want_compile(cm(59_951, 1440, 2), auto) and _want_compile(cm(239_504, 720, 6), auto)
+    assert not _want_compile(cm(1000, 1440, 2), auto)  # unit-test size
+    assert _want_compile(cm(1000, 10, 1), on) and not _want_compile(cm(10**6, 1440, 2), off)
+    assert EngineOptions.from_env({"DEDP_COMPILE": "0", "DEDP_COMPILE_WORK": "1e3"}) == EngineOptions(compile=False, compile_work=1e3)
+    assert EngineOptions.from_env({}) == auto
 
 
 def test_schedule_inside_the_step_equals_the_policy_applying_it():

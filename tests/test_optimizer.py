@@ -246,9 +246,12 @@ def test_new_messages_are_no_convergence():
     assert opt.converged()
 
 
-def test_optimize_epochs_0_reports_the_initial_policys_value(tmp_path, capsys):
-    """--epochs 0 printed 'value nan': no epoch ran, so the value is the initial policy's."""
+def test_optimize_epochs_0_reports_the_initial_policys_value(tmp_path, capsys, monkeypatch):
+    """--epochs 0 printed 'value nan': no epoch ran, so the value is the initial policy's.
+    run.json records the engine's settings, environment overrides included."""
     from conftest import run_cli
+
+    monkeypatch.setenv("DEDP_KEEP_GRAPH_WORK", "12345")
 
     m = signal_model(n_a=30, n_b=10, steps=30)
     model_file = tmp_path / "signal.json"
@@ -259,3 +262,4 @@ def test_optimize_epochs_0_reports_the_initial_policys_value(tmp_path, capsys):
     v0 = float(EPOptimizer(m, OptimizeConfig()).evaluate().value)
     assert doc["epochs"] == 0 and doc["value"] == pytest.approx(v0, rel=1e-6)
     assert f"0 epochs, value of the initial policy {v0:.3f}" in out
+    assert doc["engine"]["keep_graph_work"] == 12345.0 and set(doc["engine"]) >= {"compile", "fit_buckets", "activation_budget"}

@@ -183,7 +183,7 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     value = float(opt.history[-1]["value"]) if opt.history else \
         float(decision.value_learned if decision is not None else traj.value)
     doc = {"epochs": opt.epoch_index, "value": value, "value_per_agent": value / opt.population,
-           "reward": opt.reward, "config": asdict(opt.config), "outputs": written}
+           "reward": opt.reward, "config": asdict(opt.config), "engine": asdict(opt.engine_options), "outputs": written}
     if opt.ep_refreshes:
         doc["ep_sweeps"] = opt.ep_refreshes  # per message refresh: the sweeps EP ran to converge
     if decision is not None:

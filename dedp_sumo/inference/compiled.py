@@ -8,12 +8,12 @@ per-location vectors use the bucketed order; ``order`` maps back to model indice
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass
 
 import numpy as np
 import torch
 
+from dedp_sumo.inference.options import EngineOptions
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.reward import reward_weights
 
@@ -138,7 +138,7 @@ def _bucket_sizes(K: np.ndarray, ladder: str = "pow2") -> np.ndarray:
 #: the default bucket ladder (see _bucket_sizes)
 BUCKET_LADDER = "pow1.5"
 #: full-kernel buckets take their members' largest support, not the ladder's size
-FIT_FULL_BUCKETS = os.environ.get("DEDP_FIT_BUCKETS", "1") not in ("0", "false", "no")
+
 
 
 def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.float32,
@@ -174,7 +174,7 @@ def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.
     for size, fam_binom in sorted({(int(sizes[i]), bool(binom[i])) for i in range(M)}):
         n = int(((sizes == size) & (binom == fam_binom)).sum())
         Kb = torch.as_tensor(K[order[start:start + n]], device=dev)
-        if not fam_binom and (FIT_FULL_BUCKETS if fit_buckets is None else fit_buckets):
+        if not fam_binom and (EngineOptions.from_env().fit_buckets if fit_buckets is None else fit_buckets):
             # the ladder groups the locations; a full kernel needs only its members'
             # largest support (SynthTown: every link holds at most the 50 people, so 51
             # states instead of the ladder's 64: 37% fewer kernel entries)

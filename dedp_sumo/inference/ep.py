@@ -26,7 +26,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import numpy as np
@@ -34,6 +34,7 @@ import torch
 from torch.utils.checkpoint import checkpoint
 
 from dedp_sumo.inference.compiled import CompiledModel
+from dedp_sumo.inference.options import EngineOptions
 from dedp_sumo.inference.kernel import (
     StepControls,
     backlog_fraction,
@@ -153,12 +154,9 @@ class Objective:
         return cm.reward if self.activity is None else self.activity.message_reward(mean)
 
 
-def _want_compile(cm: CompiledModel, compile: bool | None) -> bool:
-    if compile is not None:
-        return compile
-    env = os.environ.get("DEDP_COMPILE")
-    if env is not None:
-        return env not in ("0", "false", "no")
+def _want_compile(cm: CompiledModel, options: EngineOptions) -> bool:
+    if options.compile is not None:
+        return options.compile
     # an eager step costs ~0.3-1.3 us per kernel entry (fwd + bwd; the Berlin-size
     # sweep's 1/8 and 1/4 networks: 18 s and 51 s per 1,440-step epoch), the compiled one
     # ~0.05 us, and compiling costs ~10-30 s per support bucket once (inductor's code
@@ -168,12 +166,11 @@ def _want_compile(cm: CompiledModel, compile: bool | None) -> bool:
     # steps, 5.5e6 entry-steps in 13 buckets: 7 epochs in 47 s eagerly, 387 s compiled),
     # and at least 5e6 in all.  The unit-test models stay below and run eagerly
     work = cm.kernel_entries * cm.H
-    return work > max(COMPILE_WORK, COMPILE_WORK_PER_BUCKET * len(cm.buckets))
+    return work > max(options.compile_work, COMPILE_WORK_PER_BUCKET * len(cm.buckets))
 
 
-#: kernel entries x steps above which the step core is compiled, in all and per
-#: support bucket (see _want_compile)
-COMPILE_WORK = float(os.environ.get("DEDP_COMPILE_WORK", 5e6))
+#: kernel entries x steps per support bucket above which the step core is compiled
+#: (see _want_compile; in all: EngineOptions.compile_work)
 COMPILE_WORK_PER_BUCKET = 1e6
 
 
@@ -181,8 +178,12 @@ class Engine:
     """Shared machinery for one compiled model: index tables and the step core."""
 
     def __init__(self, cm: CompiledModel, dep_facility_positions: torch.Tensor, compile: bool | None = None,
-                 timing: SignalTiming | None = None):
+                 timing: SignalTiming | None = None, options: EngineOptions | None = None):
+        """``compile`` overrides ``options.compile`` (default: the environment's, see
+        :class:`~dedp_sumo.inference.options.EngineOptions`)."""
         self.cm = cm
+        options = options or EngineOptions.from_env()
+        self.options = options if compile is None else replace(options, compile=compile)
         #: with a SignalTiming, green shares of the cycle become each step's own green
         self.timing = timing
         self.n_dep = len(dep_facility_positions)
@@ -200,7 +201,7 @@ class Engine:
             torch.set_num_threads(1)
         # two compiled graphs: the step core (every forward pass, see core()) and the
         # backward step of eq. 3
-        self._compiled = _want_compile(cm, compile)
+        self._compiled = _want_compile(cm, self.options)
         self._in_settings = False
         self._unit_betas = None
         self._fns = {"core": self._core_eager, "back": self._back_eager}
@@ -253,7 +254,7 @@ class Engine:
             return
         self._in_settings = True
         try:
-            with _recompute_in_graph():
+            with _recompute_in_graph(self.options.activation_budget):
                 yield
         finally:
             self._in_settings = False
@@ -343,18 +344,14 @@ def _memory_budget_available() -> bool:
     return cfg is not None and hasattr(cfg, "activation_memory_budget")
 
 
-#: share of a step's activations the compiled backward may save instead of recomputing
-ACTIVATION_MEMORY_BUDGET = float(os.environ.get("DEDP_ACTIVATION_BUDGET", 0.0))
-
-
-def _recompute_in_graph():
+def _recompute_in_graph(activation_budget: float):
     """Let the compiled graph's backward recompute the [n, S, S] kernel matrices from
     the step's inputs instead of saving them: fused recomputation is cheap, and it
     keeps the saved state of a whole horizon at O(M S) per step, which replaces the
     (much slower) Python-level checkpointing."""
     stack = contextlib.ExitStack()
     if _memory_budget_available():
-        stack.enter_context(torch._functorch.config.patch(activation_memory_budget=ACTIVATION_MEMORY_BUDGET))
+        stack.enter_context(torch._functorch.config.patch(activation_memory_budget=activation_budget))
     stack.enter_context(_no_wrapper_asserts())
     return stack
 
@@ -541,11 +538,6 @@ def value_to_go(engine: Engine, policy: Policy, traj: Trajectory, objective: Obj
     return _own_recursion(engine, policy, traj, own)
 
 
-#: below this many kernel entries per pass the whole autograd graph is kept (no
-#: checkpoint recompute); the saved tensors cost about 16 bytes per entry
-KEEP_GRAPH_WORK = float(os.environ.get("DEDP_KEEP_GRAPH_WORK", 2e7))
-
-
 def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | None = None, chunk: int = 60) -> torch.Tensor:
     """The objective as a differentiable scalar (checkpointed every ``chunk`` steps)."""
     cm = engine.cm
@@ -569,7 +561,7 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
 
     departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)
     # small problems keep the whole graph: recomputing costs more than the memory saved
-    keep = cm.kernel_entries * cm.H < KEEP_GRAPH_WORK
+    keep = cm.kernel_entries * cm.H < engine.options.keep_graph_work
     keep = keep or (engine.compiled and _memory_budget_available())
     n_acc = len(acc)
     for t0 in range(0, cm.H, chunk):

@@ -30,6 +30,7 @@ import torch
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.inference.compiled import CompiledModel, compile_model
 from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, Trajectory, ep_messages, ep_value, forward_messages
+from dedp_sumo.inference.options import EngineOptions
 from dedp_sumo.inference.signal_timing import STARTUP_LOST_S, SignalTiming
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.reward import activity_terms
@@ -187,14 +188,16 @@ def choose_offsets(values: dict[str, float], tie: float) -> str:
 class EPOptimizer:
     """State of one optimisation run; ``epoch()`` does one evaluate+improve step."""
 
-    def __init__(self, model: Model, config: OptimizeConfig):
+    def __init__(self, model: Model, config: OptimizeConfig, engine_options: EngineOptions | None = None):
+        """``engine_options``: default the environment's (:meth:`EngineOptions.from_env`)."""
         config.validate()
         self.model, self.config = model, config
+        self.engine_options = engine_options or EngineOptions.from_env()
         seed_everything(config.seed)
-        self.cm: CompiledModel = compile_model(model, device=config.device)
+        self.cm: CompiledModel = compile_model(model, device=config.device, fit_buckets=self.engine_options.fit_buckets)
         pos = torch.as_tensor([int(self.cm.position[d.facility]) for d in model.departures], dtype=torch.long, device=self.cm.device)
         timing = SignalTiming(model, self.cm, config.lost_time_s) if config.signal_timing == "cycle" and model.signals else None
-        self.engine = Engine(self.cm, pos, timing=timing)
+        self.engine = Engine(self.cm, pos, timing=timing, options=self.engine_options)
         self.cmap = ControlMap(model, self.cm, config.controls, config.route_interval_s, config.signal_interval_s, config.departure_interval_s,
                                cycle_control=timing is not None)
         self.policy = TablePolicy(self.cmap) if config.policy == "table" else NNPolicy(self.cmap)

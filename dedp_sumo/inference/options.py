@@ -1,0 +1,53 @@
+"""The engine's settings: one value object, recorded in ``run.json`` (``engine``).
+
+Each field has an environment variable that overrides its default for every engine
+the process builds (:meth:`EngineOptions.from_env`), read when an engine is built,
+not at import.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, fields
+from typing import Mapping
+
+from dedp_sumo.errors import ConfigError
+
+_ENV = {"compile": "DEDP_COMPILE", "compile_work": "DEDP_COMPILE_WORK", "fit_buckets": "DEDP_FIT_BUCKETS",
+        "activation_budget": "DEDP_ACTIVATION_BUDGET", "keep_graph_work": "DEDP_KEEP_GRAPH_WORK"}
+_FALSE = ("0", "false", "no")
+
+
+@dataclass(frozen=True)
+class EngineOptions:
+    #: compile the step core with torch.compile; None decides by the model's work
+    compile: bool | None = None
+    #: kernel entries x steps above which the step core is compiled (with compile None)
+    compile_work: float = 5e6
+    #: support buckets fitted to the locations' bounds (else the fixed ladder)
+    fit_buckets: bool = True
+    #: share of a step's activations the compiled backward may save instead of recomputing
+    activation_budget: float = 0.0
+    #: below this many kernel entries per pass the whole autograd graph is kept (no
+    #: checkpoint recompute; the saved tensors cost about 16 bytes per entry)
+    keep_graph_work: float = 2e7
+
+    @classmethod
+    def from_env(cls, env: Mapping[str, str] | None = None) -> "EngineOptions":
+        env = os.environ if env is None else env
+        values = {}
+        for f in fields(cls):
+            raw = env.get(_ENV[f.name])
+            if raw is None or raw.strip() == "":
+                continue
+            if f.name in ("compile", "fit_buckets"):
+                values[f.name] = raw.strip().lower() not in _FALSE
+                continue
+            try:
+                x = float(raw)
+            except ValueError:
+                x = math.nan
+            if not (math.isfinite(x) and x >= 0):
+                raise ConfigError(f"{_ENV[f.name]}={raw}: not a non-negative number; fix or unset the variable")
+            values[f.name] = x
+        return cls(**values)
