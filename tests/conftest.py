@@ -96,6 +96,23 @@ def netconvert_plain(out: Path, nodes: str, edges: str, *args: str) -> Path:
     return out
 
 
+def synthtown_run(d: Path) -> Path:
+    """SynthTown imported into ``d`` and 'optimized' for 0 epochs (the model's own
+    policy), eagerly: a single pass, where compiling would cost more than it saves."""
+    from dedp_sumo.cli import main
+
+    st = REPO / "networks" / "synthtown"
+    mp = pytest.MonkeyPatch()
+    mp.setenv("DEDP_COMPILE", "0")
+    try:
+        assert main(["import-network", str(st / "network.xml"), "--plans", str(st / "plans.xml"), "--sample-factor", "0.2",
+                     "-o", str(d / "st.json.gz")]) == 0
+        assert main(["optimize", str(d / "st.json.gz"), "--epochs", "0", "--no-progress", "-o", str(d / "run")]) == 0
+    finally:
+        mp.undo()
+    return d / "run"
+
+
 def run_cli(argv: Sequence[str], capsys) -> tuple[int, str, str]:
     """``dedp_sumo.cli.main(argv)`` -> (exit code, stdout, stderr)."""
     from dedp_sumo.cli import main

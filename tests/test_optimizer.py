@@ -59,7 +59,9 @@ def test_optimize_cli_writes_sumo_native_outputs_and_resumes(tmp_path):
     save_model(m, model_file)
     run = tmp_path / "run"
     # --no-fallback: every learned output is written (the fallback has its own tests)
-    assert main(["optimize", str(model_file), "--epochs", "3", "--no-progress", "--no-fallback", "-o", str(run)]) == 0
+    # under EP: its message refreshes are part of what --resume must reproduce
+    ep = ["--inference", "ep"]
+    assert main(["optimize", str(model_file), *ep, "--epochs", "3", "--no-progress", "--no-fallback", "-o", str(run)]) == 0
     for f in ("policy.pt", "training.csv", "prediction.csv", "training.png", "signals.add.xml", "routes.rou.xml", "checkpoint.pt"):
         assert (run / f).is_file(), f
     rows = list(csv.DictReader(open(run / "training.csv")))
@@ -67,13 +69,13 @@ def test_optimize_cli_writes_sumo_native_outputs_and_resumes(tmp_path):
     pred = list(csv.reader(open(run / "prediction.csv")))
     assert pred[0][0] == "time_s" and len(pred) == m.time.steps + 2
     # a fresh run in the same folder is refused; --resume continues it
-    assert main(["optimize", str(model_file), "--epochs", "3", "--no-progress", "-o", str(run)]) == 2
-    assert main(["optimize", str(model_file), "--epochs", "5", "--no-progress", "--no-fallback", "-o", str(run), "--resume"]) == 0
+    assert main(["optimize", str(model_file), *ep, "--epochs", "3", "--no-progress", "-o", str(run)]) == 2
+    assert main(["optimize", str(model_file), *ep, "--epochs", "5", "--no-progress", "--no-fallback", "-o", str(run), "--resume"]) == 0
     rows2 = list(csv.DictReader(open(run / "training.csv")))
     assert len(rows2) == 5 and rows2[:3] == rows
     # uninterrupted reference: identical rows (bit-identical on the CPU)
     ref = tmp_path / "ref"
-    assert main(["optimize", str(model_file), "--epochs", "5", "--no-progress", "-o", str(ref)]) == 0
+    assert main(["optimize", str(model_file), *ep, "--epochs", "5", "--no-progress", "-o", str(ref)]) == 0
     rows_ref = list(csv.DictReader(open(ref / "training.csv")))
     assert [r["value"] for r in rows_ref] == [r["value"] for r in rows2]
 

@@ -11,11 +11,8 @@ import numpy as np
 import pytest
 import torch
 
-from conftest import REPO, run_cli
+from conftest import run_cli, synthtown_run
 from dedp_sumo.errors import ModelFormatError
-
-ST = REPO / "networks" / "synthtown"
-
 
 class _Payload:
     """Unpickling it would run a shell command that leaves ``marker`` behind."""
@@ -85,18 +82,7 @@ def test_optimize_resume_refuses_a_planted_checkpoint(tmp_path, capsys):
 
 @pytest.fixture(scope="module")
 def st_run(tmp_path_factory, sumo_home):
-    d = tmp_path_factory.mktemp("st")
-    mp = pytest.MonkeyPatch()
-    mp.setenv("DEDP_COMPILE", "0")
-    from dedp_sumo.cli import main
-
-    try:
-        assert main(["import-network", str(ST / "network.xml"), "--plans", str(ST / "plans.xml"), "--sample-factor", "0.2",
-                     "-o", str(d / "st.json.gz")]) == 0
-        assert main(["optimize", str(d / "st.json.gz"), "--epochs", "0", "--no-progress", "-o", str(d / "run")]) == 0
-    finally:
-        mp.undo()
-    return d / "run"
+    return synthtown_run(tmp_path_factory.mktemp("st"))
 
 
 @pytest.mark.sumo

@@ -15,13 +15,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import REPO, netconvert_plain, run_cli
+from conftest import REPO, netconvert_plain, run_cli, synthtown_run
 from dedp_sumo.replay.fidelity import fidelity, r2_mae
 from dedp_sumo.replay.plan import ReplayPlan, RunSpec, Scenario
 
 pytestmark = pytest.mark.sumo
 
-ST = REPO / "networks" / "synthtown"
 GRID = REPO / "networks" / "grid"
 ST_VEHICLES = 50 * 5  # 50 agents at sample factor 0.2 -> sumo --scale 5
 
@@ -29,18 +28,7 @@ ST_VEHICLES = 50 * 5  # 50 agents at sample factor 0.2 -> sumo --scale 5
 @pytest.fixture(scope="module")
 def st_run(tmp_path_factory, sumo_home):
     """SynthTown imported at sample factor 0.2 and 'optimized' for 0 epochs."""
-    d = tmp_path_factory.mktemp("st")
-    mp = pytest.MonkeyPatch()
-    mp.setenv("DEDP_COMPILE", "0")  # a single pass: compiling would cost more than it saves
-    from dedp_sumo.cli import main
-
-    try:
-        assert main(["import-network", str(ST / "network.xml"), "--plans", str(ST / "plans.xml"), "--sample-factor", "0.2",
-                     "-o", str(d / "st.json.gz")]) == 0
-        assert main(["optimize", str(d / "st.json.gz"), "--epochs", "0", "--no-progress", "-o", str(d / "run")]) == 0
-    finally:
-        mp.undo()
-    return d / "run"
+    return synthtown_run(tmp_path_factory.mktemp("st"))
 
 
 @pytest.fixture(scope="module")

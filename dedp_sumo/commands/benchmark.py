@@ -167,15 +167,16 @@ def resolve_scenario(scenario: Path, out_dir: Path, sample_factor: float | None 
 
 # ----------------------------------------------------------------------------- methods
 class EPMethod:
-    """The EP optimizer (``dedp-sumo optimize``'s defaults) behind the Method protocol,
-    on the paper's linear reward, the one every method here optimizes and is scored on."""
+    """The EP optimizer (``dedp-sumo optimize`` with ``--inference ep``, the paper's
+    method) behind the Method protocol, on the paper's linear reward, the one every
+    method here optimizes and is scored on."""
 
     name = "ep"
 
     def __init__(self, model: Model, controls: tuple[str, ...], seed: int, config=None):
         from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
 
-        cfg = config or OptimizeConfig(reward="linear")
+        cfg = config or OptimizeConfig(reward="linear", inference="ep")
         self.opt = EPOptimizer(model, replace(cfg, controls=controls, seed=seed, epochs=None))
 
     def epoch(self) -> dict:

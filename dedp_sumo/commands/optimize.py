@@ -276,7 +276,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--device", default="cpu", help="cpu or cuda")
     p.add_argument("--method", choices=("adam", "em"), default="adam", help="gradient ascent (adam) or over-relaxed EM step")
     p.add_argument("--lr", type=float, default=OptimizeConfig.lr, help="Adam step size (NN policies use 1%% of it)")
-    p.add_argument("--inference", choices=("ep", "meanfield"), default="ep")
+    p.add_argument("--inference", choices=("meanfield", "ep"), default="meanfield",
+                   help="how a policy is evaluated: mean-field marginals (default), or EP's views reweighted by the "
+                        "backward messages (the paper's; less accurate on every model measured, docs/ep.md)")
     p.add_argument("--objective", choices=("finite", "discounted"), default="finite")
     p.add_argument("--gamma", type=float, default=1.0, help="discount factor for --objective discounted")
     p.add_argument("--reward", choices=REWARDS, default=OptimizeConfig.reward,

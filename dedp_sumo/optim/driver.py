@@ -57,7 +57,9 @@ class OptimizeConfig:
     #: epochs, 274.53 per agent; 0.3 -> 37, 274.94; 0.6 -> 27, 275.00; 1.0 -> 22, 275.03
     lr: float = 1.0
     em_relaxation: float = 2.0  # the paper used 5 (SynthTown) and 2 (Berlin)
-    inference: str = "ep"  # "ep" (forward x backward reweighting) | "meanfield"
+    #: "meanfield" | "ep" (views reweighted by the backward messages); mean field is the
+    #: default since EP's value and marginals measured less accurate (docs/ep.md)
+    inference: str = "meanfield"
     ep_refresh: int = 10  # epochs between backward-message refreshes
     #: forward-backward sweeps per refresh (Algorithm 1's inner loop): None runs them
     #: until no backward message moves more than ep_tol (inference.ep.ep_messages)
