@@ -47,8 +47,8 @@ convergence with ``EPOptimizer(model, OptimizeConfig()).run()``, ``optimize``'s
 defaults (the duration reward since it exists; stopped after
 ``--synthtown-max-s`` seconds if it has not converged by then).
 
-``--parts`` picks what runs: ``sweep`` (the seven size points, about 23 min here),
-``synthtown`` (about 2 min to convergence here, cold), ``malloc`` (the full point again with
+``--parts`` picks what runs: ``sweep`` (the seven size points), ``synthtown`` (to
+convergence, cold), ``malloc`` (the full point again with
 ``MALLOC_MMAP_THRESHOLD_=65536``, separating glibc's retention of freed heap from live
 memory); ``--merge`` adds to an existing ``--out``.  The recorded ``benchmarks/ep.json``
 came from ``--parts sweep`` then ``--merge --parts malloc,synthtown --synthtown-max-s 1200``.

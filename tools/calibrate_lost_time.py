@@ -22,11 +22,9 @@ green in a cycle as :class:`~dedp_sumo.inference.signal_timing.SignalTiming` lay
 it out, less ``STARTUP_LOST_S``.  ``tests/test_signal_timing.py`` runs this tool and
 checks the two agree.
 
-The lost time depends on the road and the fleet, so a scenario unlike the grid
-measures its own and passes it to ``optimize --lost-time`` (900 s, 1 seed, 10 and 42 s
-greens): one lane at 19.44 m/s (5 s yellow) gives 2.2 s at 2,083 veh/h per lane, and a
-12 m vehicle accelerating at 1 m/s^2 4.7 s at 1,353 veh/h per lane, where the grid's
-lanes give 1.3 s at 1,870.
+The lost time depends on the road and the fleet (docs/figures.md has other roads'
+and fleets'), so a scenario unlike the grid measures its own and passes it
+to ``optimize --lost-time``.
 """
 from __future__ import annotations
 

@@ -27,8 +27,7 @@ the end (optimize).  It must be 0; the exit status is 1 otherwise, or when a fau
 was misreported or a resumed run differs.
 
 Writes ``{"figure": "faults", "machine", "commit", "fuzz", "validate": {BACKEND: ...},
-"optimize", "runs_lost", ...}`` to ``--out`` (atomically).  About 4-6 minutes on a
-loaded 2-core machine with the defaults, plus the fuzz when it is run.
+"optimize", "runs_lost", ...}`` to ``--out`` (atomically).
 """
 from __future__ import annotations
 

@@ -22,9 +22,9 @@ from dedp_sumo.importers import safexml
 from dedp_sumo.replay.plan import ReplayPlan, Scenario
 from dedp_sumo.baselines import sumo_tools
 
-#: duaIterate iterations: the 4x4 grid (7,200 trips, 1 h) takes about 10-15 s each on
-#: one core, so 10 iterations prepare in a few minutes; Gawron's assignment has mostly
-#: settled by then on networks of that size (raise it for large cities)
+#: duaIterate iterations: few enough that a network of the bundled grid's size
+#: prepares in a few minutes on one core; Gawron's assignment has mostly settled by
+#: then on networks of that size (raise it for large cities)
 DUE_ITERATIONS = 10
 TOOL_TIMEOUT_S = 1800.0
 DUE_TIMEOUT_S = 4 * 3600.0

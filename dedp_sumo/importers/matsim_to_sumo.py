@@ -25,8 +25,8 @@ capacity needs at 1,800 veh/h each where that is more (netconvert's
 one "lane" (the equil network's unbounded links) becomes a one-lane SUMO road, and
 SUMO replays bottlenecks that the MATSim scenario, and the model, do not have.  Stops
 of the same edge are spread over its lanes (:func:`stop_lane`), because every stop
-is a point where a vehicle halts to leave the road: on one lane, one spot passes
-about 12 vehicles per minute, while MATSim's activities have no such capacity.
+is a point where a vehicle halts to leave the road: on one lane, one spot is a
+bottleneck, while MATSim's activities have no such capacity.
 
 A population sample with sample factor ``f`` (each individual stands for ``1/f``
 vehicles, the model's capacities are scaled by ``f``) is replayed with

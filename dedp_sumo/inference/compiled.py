@@ -37,8 +37,8 @@ class Bucket:
     def __post_init__(self):
         # [S, S] constants of the own kernels: ``departing[k, s] = (k - s)^+`` leave when
         # s of k stay, ``arriving[s, k'] = (k' - s)^+`` arrive.  Inductor vectorises a
-        # loaded operand but computes such an index expression lane by lane (SynthTown
-        # epoch 3.0-3.5 s against 3.8-4.5 s side by side, the same values)
+        # loaded operand but computes such an index expression lane by lane, so loading
+        # them is faster for the same values
         s = torch.arange(self.size, device=self.log_binom_thin.device, dtype=self.log_binom_thin.dtype)
         self.departing = (s[:, None] - s[None, :]).clamp(min=0)
         self.arriving = self.departing.T.contiguous()
@@ -125,7 +125,7 @@ def _bucket_sizes(K: np.ndarray, ladder: str = "pow2") -> np.ndarray:
     the next of 4, 6, 8, 12, 16, 24, ... (``"pow1.5"``, powers of two and 3/4 of them;
     at least 4 either way).  Padded states carry no probability, so the ladder changes
     only the work: a full kernel costs S^2 entries, and the finer ladder cuts the
-    padding of the Berlin-size links' kernels from 1.9x to 1.2x their K^2."""
+    padding of the links' kernels."""
     x = np.asarray(K, dtype=np.int64) + 1
     p = (2 ** np.ceil(np.log2(np.maximum(x, 1)))).astype(np.int64)
     if ladder == "pow1.5":
@@ -153,7 +153,7 @@ def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.
     only sees the mean; what the projection changes is the spread, and the binomial
     is the widest spread with that mean.  It turns the facility's O(S^2) kernel into
     O(S): on a city the facilities, whose supports are their number of users, hold
-    most of the kernel entries (95% on the Berlin-size scenario).
+    most of the kernel entries.
     """
     dev = torch.device(device)
     M = len(model.locations)
@@ -176,8 +176,7 @@ def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.
         Kb = torch.as_tensor(K[order[start:start + n]], device=dev)
         if not fam_binom and (EngineOptions.from_env().fit_buckets if fit_buckets is None else fit_buckets):
             # the ladder groups the locations; a full kernel needs only its members'
-            # largest support (SynthTown: every link holds at most the 50 people, so 51
-            # states instead of the ladder's 64: 37% fewer kernel entries)
+            # largest support, and its entries grow with the square of the states
             size = max(4, int(Kb.max()) + 1)
         s = torch.arange(size, device=dev)
         kk, ss = s[:, None], s[None, :]

@@ -17,9 +17,9 @@
 The per-step core (a schedule's release rule, kernel, flows, the departures and the
 objective's running sums) is one function that ``torch.compile`` fuses into a few
 kernels for long horizons; tiny models run it eagerly.  Both give the same numbers.
-What stays outside is a few list lookups per step: the small operations that ran
-around the compiled step (the release rule, the value and duration sums, each with
-its autograd node) took a third of a SynthTown epoch.
+What stays outside is a few list lookups per step: small operations run around the
+compiled step (the release rule, the value and duration sums, each with its autograd
+node) cost far more in overhead than in arithmetic, so they are inside it.
 """
 from __future__ import annotations
 
@@ -51,7 +51,7 @@ from dedp_sumo.model.reward import ActivityTerms
 
 log = logging.getLogger(__name__)
 
-# denormal floats (tails of binomials) make CPU arithmetic ~10x slower; they carry no
+# denormal floats (tails of binomials) make CPU arithmetic much slower; they carry no
 # probability worth keeping
 torch.set_flush_denormal(True)
 
@@ -157,14 +157,11 @@ class Objective:
 def _want_compile(cm: CompiledModel, options: EngineOptions) -> bool:
     if options.compile is not None:
         return options.compile
-    # an eager step costs ~0.3-1.3 us per kernel entry (fwd + bwd; the Berlin-size
-    # sweep's 1/8 and 1/4 networks: 18 s and 51 s per 1,440-step epoch), the compiled one
-    # ~0.05 us, and compiling costs ~10-30 s per support bucket once (inductor's code
-    # for every bucket's kernels: SynthTown's 3 ~30 s, Berlin-size's 8 ~90 s, a 13-bucket
-    # city cut 380 s on a slow day).  So a run gains from compiling once its eager work
-    # outweighs that: above ~1e6 entry-steps per bucket (the city cut at 6 s steps, 50
-    # steps, 5.5e6 entry-steps in 13 buckets: 7 epochs in 47 s eagerly, 387 s compiled),
-    # and at least 5e6 in all.  The unit-test models stay below and run eagerly
+    # a compiled step is far cheaper per kernel entry than an eager one, but inductor
+    # compiles every support bucket's kernels once; so compiling pays once the eager
+    # work outweighs that compile time: above COMPILE_WORK_PER_BUCKET entry-steps per
+    # bucket, and EngineOptions.compile_work in all.  The unit-test models stay below
+    # and run eagerly
     work = cm.kernel_entries * cm.H
     return work > max(options.compile_work, COMPILE_WORK_PER_BUCKET * len(cm.buckets))
 
@@ -246,8 +243,8 @@ class Engine:
     @contextlib.contextmanager
     def settings(self):
         """The compiler settings of this engine's graphs (:func:`_recompute_in_graph`),
-        entered once around a whole pass: patching them costs ~90 us, as much as a
-        twelfth of a SynthTown step, and they only matter when a graph compiles
+        entered once around a whole pass: patching them per step would cost a visible
+        share of a small model's step, and they only matter when a graph compiles
         (the forward at its first call, the backward at its first ``backward()``)."""
         if not self._compiled or self._in_settings:
             yield
@@ -292,14 +289,14 @@ class Engine:
             return self._call("core", *args(floats, betas))
         if betas is None:
             # mean field is EP with beta = 1 (every event weight 1 / sum alpha: 1 to
-            # rounding); sharing the EP graph saves compiling a mean-field one, a quarter
-            # of the compile time of an EP run, whose first sweep is mean field
+            # rounding); sharing the EP graph saves compiling a mean-field one for an EP
+            # run, whose first sweep is mean field
             betas = self.unit_betas()
         # one compiled graph serves the no-grad sweeps of a message refresh and the
         # differentiable objective: dynamo keys graphs on grad mode and on every input's
-        # requires_grad, and a second (inference) graph cost 4-8 s of the ~45 s cold
-        # first epoch of SynthTown (side by side).  So every float input the objective may
-        # differentiate enters with requires_grad, and no-grad callers drop the graph
+        # requires_grad, and a second (inference) graph would add its own compile time
+        # to the cold first epoch.  So every float input the objective may differentiate
+        # enters with requires_grad, and no-grad callers drop the graph
         # contiguous, because dynamo specialises a graph on its inputs' strides: a table's
         # column views and a fallback's own controls (one vector) would compile twice
         floats = [x.contiguous() for x in floats]
@@ -359,8 +356,7 @@ def _recompute_in_graph(activation_budget: float):
 def _no_wrapper_asserts():
     """Compile without inductor's per-call size/stride/alignment asserts on every
     buffer: dynamo's guards already pin the (static) shapes, and this step's graphs
-    have hundreds of buffers (Berlin-size epoch 7.6 -> 6.5 s and 8.1 -> 7.1 s side by
-    side, on a shared 2-core machine whose epoch-to-epoch noise is about as large)."""
+    have hundreds of buffers, whose asserts every call pays for."""
     cfg = getattr(getattr(torch, "_inductor", None), "config", None)
     keys = {k: False for k in ("size_asserts", "alignment_asserts") if cfg is not None and hasattr(cfg, k)}
     return cfg.patch(**keys) if keys else contextlib.nullcontext()

@@ -2,30 +2,24 @@
 
 By default the kernel caps a signalised movement at its phase's green share of the
 cycle times the capacity, every step: the fluid average, which sees no red time.  With
-steps shorter than the cycle that average hides what a driver waits for: at the
-bundled grid's 10 s steps (90 s cycles) the model had 201 vehicles on roads where SUMO
-measured 350.  :class:`SignalTiming` instead lays the program out as SUMO runs a
-static ``tlLogic``: the first phase starts at ``offset``, each green phase lasts its
-share times the program's cycle, yellow and all-red phases keep their durations, and
-the cycle repeats.  The green seen by step ``[t, t + dt)`` is the part of the step
-inside the phase's green windows, which is piecewise linear, and so differentiable
-almost everywhere, in the shares (and in the phase starts they shift).
+steps shorter than the cycle that average hides what a driver waits for, and the
+model counts far fewer vehicles on the roads than SUMO.  :class:`SignalTiming`
+instead lays the program out as SUMO runs a static ``tlLogic``: the first phase
+starts at ``offset``, each green phase lasts its share times the program's cycle,
+yellow and all-red phases keep their durations, and the cycle repeats.  The green
+seen by step ``[t, t + dt)`` is the part of the step inside the phase's green windows,
+which is piecewise linear, and so differentiable almost everywhere, in the shares (and
+in the phase starts they shift).
 
 The same holds for a program's cycle and offset, which the optimizer may learn under
 cycle timing (:class:`~dedp_sumo.inference.kernel.StepControls` ``cycle_scale`` and
 ``offset_shift``): every green phase's time is multiplied by the signal's scale, the
-yellow and all-red phases keep theirs, and the offset moves by the shift.  On the
-bundled grid at 5 s steps (with the start-up lost time below) the model's value rises
-as netgenerate's 90 s programs are cut to shorter cycles, down to 19-29 s, where it is
-flat within 0.04%, and falls at 14 s.  SUMO's delay (5 seeds, offsets by gradient) is
-101.1 s under the programs, 85.4 s at 44 s cycles, 76.2 s at 29 s and 84.2 s at 19 s:
-the model does not price what SUMO loses at the shortest cycles.  That loss is not
-waiting (34.6 s per vehicle at 19 s against 36.7 s at 29 s) but the time lost beyond
-it, 49.3 s against 39.2 s: the stops and starts a short cycle causes.  SUMO's tripinfo
-counts 6.4 stops per vehicle at 19 s, 4.8 at 29 s and 3.8 under the programs, each
-costing about 8 s beyond the waiting (braking from and accelerating back to 13.89 m/s
-alone is v/2b + v/2a = 4 s), which the model's queues do not count.  So the cycle
-search keeps the least change among cycles the model values alike (optim/driver.py).
+yellow and all-red phases keep theirs, and the offset moves by the shift.  The model
+then sees the red time a long cycle costs and the start-up lost time a short one costs,
+but not what SUMO loses at the shortest cycles: not waiting, but the stops and starts a
+short cycle causes, each costing braking and accelerating beyond the waiting, which the
+model's queues do not count.  So the cycle search keeps the least change among cycles
+the model values alike (optim/driver.py).
 """
 from __future__ import annotations
 
@@ -37,14 +31,11 @@ from dedp_sumo.model.core import Model
 
 
 #: seconds at the start of every green that a queue does not discharge, measured in
-#: SUMO (``tools/calibrate_lost_time.py``, ``benchmarks/lost_time.json``): one junction
-#: as the grid's, queues at every green, greens of 8-42 s (3 seeds) discharge
-#: ``N = s (G - 1.15 s)`` with s = 1,873 veh/h per lane (the yellow counted as red; the
-#: vehicles SUMO lets through on yellow make up part of the start-up loss).  The Highway
-#: Capacity Manual's 2 s made the model discharge 86% of SUMO's vehicles per 8 s green
-#: and 94% per 42 s; with 1.1 s it is 95-99% over 8-42 s (the rest: the importer's 1,800
-#: veh/h per lane).  Without any lost time the model's best cycle on the grid was the shortest
-#: one allowed
+#: SUMO (``tools/calibrate_lost_time.py``, ``benchmarks/lost_time.json``) on a junction
+#: as the grid's, where a green of G seconds discharges ``N = s (G - L)`` (the yellow
+#: counted as red; the vehicles SUMO lets through on yellow make up part of the start-up
+#: loss).  SUMO's value, not the Highway Capacity Manual's, makes the model discharge
+#: what SUMO does; without any lost time the model favours the shortest cycle allowed
 STARTUP_LOST_S = 1.1
 
 

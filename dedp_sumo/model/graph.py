@@ -86,10 +86,9 @@ def diverges(locations, events, transitions, one_destination=None):
     through traffic is bound for a single facility.  The model's populations carry no
     destination, and arrivals leave a link by the demand's fixed fractions, so a split
     of traffic bound for several facilities lets the model deliver travellers to
-    facilities they are not going to.  On the Berlin-size scenario (748 of 805
-    diverges carry traffic for ten or more facilities) a policy with such splits, which
-    the model valued 56% above the plans, jammed SUMO's city: its routes alone gave
-    15,248 teleports and a score of -78 per agent against the plans' 133."""
+    facilities they are not going to.  On a city most diverges carry traffic for many
+    facilities, and a policy with such splits can look far better than the plans in
+    the model while its routes jam SUMO's network."""
     is_link = [l.kind == "link" for l in locations]
     bit = {}
     for i, l in enumerate(locations):

@@ -3,12 +3,11 @@
 A fixed-time plan's offsets decide whether a platoon released by one signal meets
 green or red at the next.  The model's links are memoryless (a vehicle leaves at a
 rate, so a platoon disperses within one link), so it sees a fraction of what
-coordination is worth, and its gradient in the offsets leads elsewhere.  On the
-bundled grid at 28.7 s cycles (5 s steps) the model values the two-way pattern below
-1.8 s per vehicle above the programs' equal offsets, where SUMO measures 14.6 s less
-delay (83.4 s against 68.8 s, 5 seeds); the offsets' gradient from equal offsets
-ended at 76.2 s.  So the cycle search (``EPOptimizer.search_cycles``) values these
-patterns at every cycle, and a pattern it keeps is not followed down the gradient.
+coordination is worth, and its gradient in the offsets leads elsewhere: in SUMO a
+progression pattern gains far more over equal offsets than the model predicts, and
+more than the offsets' gradient from equal offsets finds.  So the cycle search
+(``EPOptimizer.search_cycles``) values these patterns at every cycle, and a pattern it
+keeps is not followed down the gradient.
 
 Signals are linked where a road link leaves one and is controlled by another; the
 link's free-flow time is the travel time between them.  From a peripheral signal of

@@ -53,8 +53,8 @@ class OptimizeConfig:
     seed: int = 0
     device: str = "cpu"
     method: str = "adam"  # "adam" | "em"
-    #: Adam step on the table logits; measured on SynthTown (to convergence): 0.1 -> 59
-    #: epochs, 274.53 per agent; 0.3 -> 37, 274.94; 0.6 -> 27, 275.00; 1.0 -> 22, 275.03
+    #: Adam step on the table logits: of the steps tried, the largest converged in the
+    #: fewest epochs to the best value (docs/figures.md)
     lr: float = 1.0
     em_relaxation: float = 2.0  # the paper used 5 (SynthTown) and 2 (Berlin)
     #: "meanfield" | "ep" (views reweighted by the backward messages); mean field is the
@@ -89,8 +89,7 @@ class OptimizeConfig:
     converge_window: int = 5
     converge_tol: float = 5e-4
     #: ... and the window's gain is at most this share of the gain since epoch 0: slow,
-    #: steady progress (the EM step on SynthTown: +0.3 per epoch from the start) is no
-    #: convergence
+    #: steady progress (as the EM step makes from the start) is no convergence
     converge_share: float = 0.05
 
     def validate(self) -> None:
@@ -132,11 +131,11 @@ def saved_config(saved: dict) -> OptimizeConfig:
 
 
 def resolve_reward(model: Model, config: OptimizeConfig) -> str:
-    """The reward a run maximises.  Durations is what MATSim and ``validate`` score
-    (SynthTown in SUMO, 5 seeds: 132.27 +- 0.05 against 131.99 +- 0.12 with the
-    linear reward); the EM step and the discounted objective need a reward linear in
-    the counts, a horizon shorter than a day cuts every duration, and trip-only
-    demand has only the delay, the same in both."""
+    """The reward a run maximises.  Durations is what MATSim and ``validate`` score,
+    so it is the reward to maximise wherever it applies (docs/figures.md); the EM step
+    and the discounted objective need a reward linear in the counts, a horizon shorter
+    than a day cuts every duration, and trip-only demand has only the delay, the same
+    in both."""
     if config.reward is not None:
         if config.reward == "durations" and not whole_day(model):
             raise ConfigError(f"--reward durations scores each activity's duration over the whole day, and the model covers "
@@ -166,10 +165,8 @@ def choose_cycle_factor(values: dict[float, float], tie: float) -> float:
     """The factor nearest 1 (the programs' own cycles) among those valued within
     ``tie`` of the best.  Gains under the fallback's margin are what SUMO's seeds cannot
     tell apart either (optim/fallback.py), so among them the least change from the
-    engineered program is kept.  The bundled grid at 5 s steps: 19, 23 and 29 s cycles
-    within 0.5 s per vehicle of each other in the model; with their offsets learned by
-    the gradient, SUMO measured 84.2 s of delay at 19 s (the best in the model) and
-    76.2 s at 29 s (5 seeds)."""
+    engineered program is kept: the shortest of cycles the model values alike can cost
+    SUMO more stops and starts than the model sees (inference/signal_timing.py)."""
     top = max(values.values())
     close = [f for f, v in values.items() if v >= top - tie]
     return min(close, key=lambda f: (abs(math.log(f)), -values[f]))
@@ -178,10 +175,9 @@ def choose_cycle_factor(values: dict[float, float], tie: float) -> float:
 def choose_offsets(values: dict[str, float], tie: float) -> str:
     """Of the progression patterns valued within ``tie`` of the best, the two-way one
     if it is among them, else the best.  The model's memoryless links see a fraction
-    of what coordination is worth and barely tell the patterns apart (the bundled grid
-    at 29 s cycles: within 0.3 s per vehicle of each other), while SUMO measures 68.8 s
-    of delay under the two-way pattern, 70.0 s and 70.9 s under the one-way waves
-    (seeds 0-4): it serves both directions where a one-way wave serves one."""
+    of what coordination is worth and barely tell the patterns apart, while in SUMO
+    the two-way pattern beats the one-way waves: it serves both directions where a
+    one-way wave serves one."""
     top = max(values.values())
     close = [k for k, v in values.items() if v >= top - tie]
     return "two_way" if "two_way" in close else max(close, key=values.get)
@@ -253,9 +249,7 @@ class EPOptimizer:
         margin of the best the one nearest 1 (the programs' own) is kept, with the
         programs' own offsets unless a pattern gains more than the margin there.  Under
         cycle timing the model sees the red time a long cycle costs and the lost time a
-        short one costs (the bundled grid at 5 s steps: the value rises from its 90 s
-        cycle to 19-29 s, is flat within 0.04% there, and falls at 14 s), but not
-        through a gradient (see TablePolicy)."""
+        short one costs, but not through a gradient (see TablePolicy)."""
         from dedp_sumo.optim.fallback import margin
 
         pol, c = self.policy, self.cmap
@@ -290,10 +284,10 @@ class EPOptimizer:
         self._keep_pattern()
 
     def _keep_pattern(self) -> None:
-        """A progression pattern's offsets stay as they are: from the grid's two-way
-        pattern the gradient raised the model's value by 17 utils (1.4 s per vehicle)
-        and SUMO's delay from 68.8 s to 75.9 s (5 seeds); from the programs' own
-        offsets it lowered SUMO's from 83.4 s to 76.2 s, so there it still runs."""
+        """A progression pattern's offsets stay as they are: the model's gradient, which
+        does not see platoons (optim/coordination.py), moves a pattern's offsets to where
+        SUMO's delay is higher; from the programs' own offsets it lowers SUMO's delay, so
+        there it still runs."""
         if (self.cycle_search or {}).get("offsets", "own") != "own":
             self.policy.off.requires_grad_(False)
 
@@ -307,8 +301,8 @@ class EPOptimizer:
         if self.config.inference == "ep" and self.epoch_index % max(1, self.config.ep_refresh) == 0:
             if self.betas is not None:
                 # the policy's value under the messages it was improved with: new messages
-                # change the objective (SynthTown: -0.1% at epoch 10), and a stop rule
-                # comparing values across them would see that as convergence
+                # change the objective, and a stop rule comparing values across them
+                # would see that as convergence
                 before_refresh = self.evaluate().value
             self.refresh_messages()
         if self.epoch_index == 0 and self.cmap.cycle_control and isinstance(self.policy, TablePolicy):

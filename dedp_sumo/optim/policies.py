@@ -180,8 +180,8 @@ class TablePolicy(nn.Module):
         # one cycle and offset per signal for the whole horizon: a coordinated plan.  The
         # offsets follow the gradient; the cycles are searched (EPOptimizer.search_cycles):
         # a cycle's change shifts every later cycle, so the step greens at the end of a
-        # day oscillate in it, and their pathwise gradient (grid, 5 s steps: +93,000)
-        # says nothing of the value's trend (finite differences over 0.5 s: -40)
+        # day oscillate in it, and their pathwise gradient says nothing of the value's
+        # trend (it can differ from finite differences in sign and in orders of magnitude)
         self.cyc = nn.Parameter(torch.ones_like(cmap.cycle_lo), requires_grad=False)
         self.off = nn.Parameter(torch.zeros_like(cmap.cycle_lo), requires_grad=cmap.cycle_control)
         self._timing = (None, None)

@@ -43,8 +43,8 @@ DEFAULT_YELLOW_S = 3.0
 class MaxPressureSpec:
     """Picklable settings; ``make`` builds the controller inside the worker."""
 
-    #: 10 s: on the bundled grid 5 s switches too often (mean delay 60.0 s against
-    #: 57.6 s), 15 s reacts too slowly (65.1 s)
+    #: minimum green (s): a shorter one switches too often, a longer one reacts too
+    #: slowly (docs/figures.md)
     min_green_s: float = 10.0
     decision_s: float = 5.0
     max_red_s: float = 90.0
