@@ -187,7 +187,6 @@ def assign_routes(model: Model, split_at, dep_times: dict[tuple[int, int], float
         for k, leg in enumerate(ag.legs):
             t = dep_times.get((ai, k), leg.dep_s or model.time.begin_s)
             src_fac = ag.activities[k].facility
-            dst_fac = ag.activities[k + 1].facility
             route = list(leg.route)
             if not route:
                 routes[(ai, k)] = route
