@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import pickle
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -47,7 +48,11 @@ def load(path: str | os.PathLike, *, what: str, fix: str) -> Any:
     user should do when it is unreadable."""
     p = Path(path)
     try:
-        return torch.load(p, map_location="cpu", weights_only=True)
+        with warnings.catch_warnings():
+            # torch warns about a foreign file's pickle protocol before refusing it: the
+            # refusal below is the one line the user gets
+            warnings.simplefilter("ignore", UserWarning)
+            return torch.load(p, map_location="cpu", weights_only=True)
     except FileNotFoundError:
         raise ModelFormatError(f"{p}: file not found; {fix}") from None
     except pickle.UnpicklingError:

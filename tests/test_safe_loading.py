@@ -24,9 +24,10 @@ class _Payload:
         return os.system, (f"touch '{self.marker}'",)
 
 
-def plant(path, marker, doc=None):
+def plant(path, marker, doc=None, protocol=2):
     """Overwrite ``path`` with a torch file whose pickle runs code when fully unpickled."""
-    torch.save({**(doc or {}), "format": "dedp-sumo-policy", "version": 1, "payload": _Payload(marker)}, path)
+    torch.save({**(doc or {}), "format": "dedp-sumo-policy", "version": 1, "payload": _Payload(marker)}, path,
+               pickle_protocol=protocol)
 
 
 def assert_refused(rc, err, marker, name):
@@ -41,6 +42,21 @@ def test_the_payload_runs_code_when_unpickled_unsafely(tmp_path):
     plant(tmp_path / "p.pt", tmp_path / "ran")
     torch.load(tmp_path / "p.pt", weights_only=False)
     assert (tmp_path / "ran").exists()
+
+
+def test_the_refusal_is_the_only_line_on_stderr(tmp_path, capfd):
+    """Run as a user runs it (a subprocess, warnings not captured by pytest), on a
+    pickle of protocol 4, which torch warns about before refusing."""
+    import subprocess
+    import sys
+
+    plant(tmp_path / "bad.pt", tmp_path / "ran", protocol=4)
+    code = "from dedp_sumo import tensorfile; tensorfile.load(%r, what='policy file', fix='rerun optimize')" % str(tmp_path / "bad.pt")
+    res = subprocess.run([sys.executable, "-c", f"import sys\ntry:\n    {code}\nexcept Exception as e:\n    print(type(e).__name__, e, file=sys.stderr)"],
+                         capture_output=True, text=True, timeout=60)
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("ModelFormatError") and "refused" in lines[0], res.stderr
+    assert not (tmp_path / "ran").exists()
 
 
 def test_tensor_files_round_trip_plain_data_and_refuse_objects(tmp_path):
