@@ -3,8 +3,8 @@
 RUN_DIR receives the policy file, ``training.csv`` (epoch,value,wall_s),
 ``prediction.csv`` (expected count per location and step under the final policy),
 ``training.png`` and SUMO-native ``signals.add.xml`` / ``routes.rou.xml`` for the
-controls optimised (and, for a MATSim model, ``plans.xml.gz``: MATSim's population).  A checkpoint is written atomically after every epoch; Ctrl-C
-or SIGTERM stops at the end of the running epoch (a second one at once, back to the
+controls optimised (and, for a MATSim model, ``plans.xml.gz``: MATSim's population).
+A checkpoint is written atomically after every epoch; Ctrl-C or SIGTERM stops at the end of the running epoch (a second one at once, back to the
 last complete epoch) and writes the outputs of the last complete epoch, and
 ``--resume`` continues from the checkpoint.
 """
@@ -21,14 +21,13 @@ from typing import Callable
 import numpy as np
 
 from dedp_sumo.errors import ConfigError, XMLFormatError
+from dedp_sumo.filenames import find_path
 from dedp_sumo.model.io import load_model
 from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, saved_config
-from dedp_sumo.filenames import find_path
 from dedp_sumo.optim.export import policy_doc, policy_tables
 from dedp_sumo.optim.fallback import MIN_GAIN_S_PER_AGENT
 from dedp_sumo.optim.policies import CONTROLS, CYCLES
-from dedp_sumo.rundir import PLANS, PLOT, POLICY, PREDICTION, ROUTES, RUN_JSON, SIGNALS, TRAINING, RunDir, check_model, CHECKPOINT
-
+from dedp_sumo.rundir import CHECKPOINT, PLANS, PLOT, POLICY, PREDICTION, ROUTES, RUN_JSON, SIGNALS, TRAINING, RunDir, check_model
 
 
 @dataclass(frozen=True)
