@@ -119,7 +119,10 @@ def test_sumo_scores_every_method_on_the_same_seeds_locally_and_on_ray(tmp_path,
     """SynthTown: each method's learned policy is replayed in SUMO; its table score is
     validate's score of that RUN_DIR, and Ray gives the local pool's numbers."""
     out = tmp_path / "st"
+    # mean field for the ep method: SUMO's scoring is under test here, and EP's sweeps on
+    # SynthTown cost minutes (EP in benchmark: the bench fixture)
     assert main(["benchmark", str(REPO / "networks" / "synthtown"), "--methods", "ep,pg", "--seeds", "1", "--epochs", "1",
+                 "--ep-inference", "meanfield",
                  "--eval-every", "1", "--eval-runs", "2", "--final-runs", "4", "--no-ep-value", "--sumo-runs", "2",
                  "--workers", "2", "--no-progress", "-o", str(out)]) == 0
     table = json.loads((out / "table.json").read_text())

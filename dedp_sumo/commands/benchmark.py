@@ -76,8 +76,12 @@ class BenchmarkConfig:
     controls: tuple[str, ...] | None = None  # None: every control the model has
     ep_value: bool = True  # also report the EP forward pass's value of each final policy
     replay: bool = True  # write replay/NAME RUN_DIRs
+    #: how the ep method evaluates its policy: EP (the paper's) or mean field (optimize's default)
+    ep_inference: str = "ep"
 
     def validate(self) -> None:
+        if self.ep_inference not in ("ep", "meanfield"):
+            raise ConfigError(f"--ep-inference {self.ep_inference}: choose ep or meanfield")
         bad = [m for m in self.methods if m not in METHODS]
         if bad or not self.methods:
             raise ConfigError(f"--methods {','.join(self.methods)}: choose from {','.join(METHODS)}")
@@ -191,9 +195,11 @@ class EPMethod:
         return self.opt.policy
 
 
-def make_method(name: str, model: Model, task: DedpTask, seed: int):
+def make_method(name: str, model: Model, task: DedpTask, seed: int, ep_inference: str = "ep"):
     if name == "ep":
-        return EPMethod(model, task.control_kinds, seed)
+        from dedp_sumo.optim.driver import OptimizeConfig
+
+        return EPMethod(model, task.control_kinds, seed, OptimizeConfig(reward="linear", inference=ep_inference))
     if name == "pg":
         from dedp_sumo.learners.pg import PG
 
@@ -341,7 +347,7 @@ def _run_one(model: Model, model_file: str, task: DedpTask, config: BenchmarkCon
     from dedp_sumo.learners.common import Evaluator, seed_all, train
 
     seed_all(seed)
-    method = make_method(name, model, task, seed)
+    method = make_method(name, model, task, seed, config.ep_inference)
     ev = Evaluator(task, runs=config.eval_runs, seed=1000 + seed)
     tr = train(method, config.epochs, ev, seed, config.eval_every, tick)
     sample = ev.sample(method.sampler_policy(), runs=config.final_runs, seed=2000 + seed)
@@ -487,7 +493,7 @@ def _table(model: Model, model_file: str, config: BenchmarkConfig, task: DedpTas
                  "sample standard deviation over seeds; trpe_ep_mean is the EP forward pass's value of the same policies"),
         "convergence": CONVERGENCE + f"; evaluated every {config.eval_every} epochs on {config.eval_runs} runs (seed 1000+s)",
         "wall_s": "training time per seed in seconds, evaluation excluded",
-        "epoch": {"ep": "one EP evaluation + gradient step (optimize's defaults)", "pg": "one batch of 32 sampler runs + one Adam step",
+        "epoch": {"ep": f"one {config.ep_inference} evaluation + gradient step (optimize's other defaults)", "pg": "one batch of 32 sampler runs + one Adam step",
                   "ac": "one batch of 8 parallel episodes with DDPG updates", "gps": "one iLQR iteration on the fluid model + one supervised fit"},
         "sumo_score": _sumo_definition(sumo_doc),
         "sumo": sumo_doc,
@@ -694,6 +700,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--final-runs", type=int, default=200, help="sampler runs for the final value (default 200)")
     p.add_argument("--controls", default=None, help="comma list of departures,routes,signals (default: all the model has)")
     p.add_argument("--sample-factor", type=float, default=None, help="for a scenario folder: override its config.xml's qsim flowCapacityFactor (default 1 without it)")
+    p.add_argument("--ep-inference", choices=("ep", "meanfield"), default="ep",
+                   help="how the ep method evaluates its policy: EP (default, the paper's) or mean field (optimize's default)")
     p.add_argument("--no-ep-value", action="store_true", help="skip the EP forward-pass value of each final policy")
     p.add_argument("--no-replay", action="store_true", help="do not write replay/NAME RUN_DIRs")
     p.add_argument("--jobs", type=int, default=1, help="processes running (method, seed) pairs in parallel (same results)")
@@ -730,7 +738,7 @@ def _run(args) -> int:
         methods=tuple(m.strip() for m in args.methods.split(",") if m.strip()), seeds=args.seeds, epochs=args.epochs,
         eval_runs=args.eval_runs, eval_every=args.eval_every, final_runs=args.final_runs,
         controls=tuple(c.strip() for c in args.controls.split(",") if c.strip()) if args.controls else None,
-        ep_value=not args.no_ep_value, replay=not args.no_replay,
+        ep_value=not args.no_ep_value, replay=not args.no_replay, ep_inference=args.ep_inference,
     )
     if args.ray_address and args.backend != "ray":
         raise ConfigError(f"--ray-address {args.ray_address}: needs --backend ray")
