@@ -4,6 +4,7 @@
   eclipse-sumo wheel); the ``sumo_home`` fixture skips a test when SUMO is missing.
 * :func:`netgenerate`, :func:`netconvert_plain`: small networks for tests.
 * :func:`run_cli`: call ``dedp_sumo.cli.main`` and return (exit code, stdout, stderr).
+* ``st_run``: one SynthTown RUN_DIR (0 epochs) for the whole session.
 * :func:`libsumo_tls`: load a scenario with libsumo in a subprocess (libsumo runs one
   simulation per process) and report the traffic lights SUMO runs.
 """
@@ -96,11 +97,14 @@ def netconvert_plain(out: Path, nodes: str, edges: str, *args: str) -> Path:
     return out
 
 
-def synthtown_run(d: Path) -> Path:
-    """SynthTown imported into ``d`` and 'optimized' for 0 epochs (the model's own
-    policy), eagerly: a single pass, where compiling would cost more than it saves."""
+@pytest.fixture(scope="session")
+def st_run(tmp_path_factory, sumo_home) -> Path:
+    """SynthTown imported at sample factor 0.2 and 'optimized' for 0 epochs (the
+    model's own policy), eagerly: a single pass, where compiling would cost more than
+    it saves.  Shared by the test modules that replay it; none may change it."""
     from dedp_sumo.cli import main
 
+    d = tmp_path_factory.mktemp("st")
     st = REPO / "networks" / "synthtown"
     mp = pytest.MonkeyPatch()
     mp.setenv("DEDP_COMPILE", "0")

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import torch
 
-from conftest import run_cli, synthtown_run
+from conftest import run_cli
 from dedp_sumo.errors import ModelFormatError
 
 class _Payload:
@@ -94,11 +94,6 @@ def test_optimize_resume_refuses_a_planted_checkpoint(tmp_path, capsys):
     rc, _, err = run_cli(["optimize", tmp_path / "m.json", "--controls", "signals", "--epochs", "2", "--resume", "--no-progress",
                           "-o", run], capsys)
     assert_refused(rc, err, tmp_path / "ran", "checkpoint.pt")
-
-
-@pytest.fixture(scope="module")
-def st_run(tmp_path_factory, sumo_home):
-    return synthtown_run(tmp_path_factory.mktemp("st"))
 
 
 @pytest.mark.sumo

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import REPO, netconvert_plain, run_cli, synthtown_run
+from conftest import REPO, netconvert_plain, run_cli
 from dedp_sumo.replay.fidelity import fidelity, r2_mae
 from dedp_sumo.replay.plan import ReplayPlan, RunSpec, Scenario
 
@@ -23,12 +23,6 @@ pytestmark = pytest.mark.sumo
 
 GRID = REPO / "networks" / "grid"
 ST_VEHICLES = 50 * 5  # 50 agents at sample factor 0.2 -> sumo --scale 5
-
-
-@pytest.fixture(scope="module")
-def st_run(tmp_path_factory, sumo_home):
-    """SynthTown imported at sample factor 0.2 and 'optimized' for 0 epochs."""
-    return synthtown_run(tmp_path_factory.mktemp("st"))
 
 
 @pytest.fixture(scope="module")
