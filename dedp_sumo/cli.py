@@ -94,11 +94,26 @@ SUBCOMMANDS = (
     ("optimize", "dedp_sumo.commands.optimize", "learn control rates with the EP optimizer"),
     ("benchmark", "dedp_sumo.commands.benchmark", "compare EP with the PG, AC and GPS baselines (the paper's Table 1)"),
     ("validate", "dedp_sumo.commands.validate", "replay the learned policies and the baselines in SUMO and report"),
+    ("control", "dedp_sumo.commands.control", "run a scenario in SUMO with the run's controller driving its traffic lights"),
 )
 
 
+def parse(argv: Sequence[str]) -> argparse.Namespace:
+    """The arguments; for a subcommand that passes options on (``control``), what
+    follows the first ``--`` is kept whole as ``sumo_options``."""
+    argv = list(argv)
+    parser = build_parser()
+    if "--" in argv:
+        cut = argv.index("--")
+        args = parser.parse_args(argv[:cut])
+        if hasattr(args, "sumo_options"):
+            args.sumo_options = argv[cut + 1:]
+            return args
+    return parser.parse_args(argv)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    args = parse(sys.argv[1:] if argv is None else argv)
     try:
         if args.command == "import-network":
             from dedp_sumo.commands.import_network import import_network

@@ -116,3 +116,12 @@ def test_benchmark_rescore_refuses_a_planted_policy(st_run, tmp_path, capsys):
     plant(out / "replay" / "ep" / "policy.pt", tmp_path / "ran")
     rc, _, err = run_cli(["benchmark", "--rescore", "--sumo-runs", "1", "--no-progress", "-o", out], capsys)
     assert_refused(rc, err, tmp_path / "ran", "policy.pt")
+
+
+@pytest.mark.sumo
+def test_control_refuses_a_planted_policy(st_run, tmp_path, capsys):
+    shutil.copytree(st_run.parent, tmp_path / "st")
+    run = tmp_path / "st" / "run"
+    plant(run / "policy.pt", tmp_path / "ran")
+    rc, _, err = run_cli(["control", run, "--", "--end", "60"], capsys)
+    assert_refused(rc, err, tmp_path / "ran", "policy.pt")

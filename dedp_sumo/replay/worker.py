@@ -102,6 +102,41 @@ class _Sampler:
             self.next += 1
 
 
+def drive(traci: Any, controller: Any, end: float, sampler: "_Sampler | None" = None) -> tuple[float, bool]:
+    """Advance a started simulation to ``end``: the controller every ``interval_s``, the
+    sampler at its time points.  Stops early once no vehicle is left, in SUMO or held
+    by the controller.  Returns (the simulated time reached, whether it stopped early)."""
+    now = traci.simulation.getTime()
+    iv = float(controller.interval_s) if controller is not None else math.inf
+    next_ctrl = next_chunk = now
+    while True:
+        cands = [next_chunk]
+        if sampler is not None and sampler.next < len(sampler.times):
+            cands.append(float(sampler.times[sampler.next]))
+        if controller is not None:
+            cands.append(next_ctrl)
+        target = min(cands)
+        if target > end + 1e-6:
+            break
+        if target > now + 1e-6:
+            traci.simulationStep(target)
+            now = traci.simulation.getTime()
+        if sampler is not None and sampler.due(now):
+            sampler.record(traci, now)
+        if controller is not None and next_ctrl <= now + 1e-6:
+            controller.step(traci, now)
+            next_ctrl += iv
+        if next_chunk <= now + 1e-6:
+            next_chunk += CHUNK_S
+        pending = controller.pending() if controller is not None else 0
+        if traci.simulation.getMinExpectedNumber() == 0 and not pending:
+            return now, True
+    if now < end - 1e-6:
+        traci.simulationStep(end)
+        now = traci.simulation.getTime()
+    return now, False
+
+
 def run(spec: RunSpec) -> dict:
     """Run ``spec`` in this process; returns the metrics (also in ``out_dir/metrics.json``)."""
     import libsumo as traci
@@ -151,37 +186,7 @@ def run(spec: RunSpec) -> dict:
                 sampler.next += 1  # before the simulation starts: not measured
         if controller is not None:
             controller.start(traci)
-        iv = float(controller.interval_s) if controller is not None else math.inf
-        next_ctrl = begin
-        next_chunk = begin
-        now = begin
-        early = False
-        while True:
-            cands = [next_chunk]
-            if sampler is not None and sampler.next < len(sampler.times):
-                cands.append(float(sampler.times[sampler.next]))
-            if controller is not None:
-                cands.append(next_ctrl)
-            target = min(cands)
-            if target > end + 1e-6:
-                break
-            if target > now + 1e-6:
-                traci.simulationStep(target)
-                now = traci.simulation.getTime()
-            if sampler is not None and sampler.due(now):
-                sampler.record(traci, now)
-            if controller is not None and next_ctrl <= now + 1e-6:
-                controller.step(traci, now)
-                next_ctrl += iv
-            if next_chunk <= now + 1e-6:
-                next_chunk += CHUNK_S
-            pending = controller.pending() if controller is not None else 0
-            if traci.simulation.getMinExpectedNumber() == 0 and not pending:
-                early = True
-                break
-        if not early and now < end - 1e-6:
-            traci.simulationStep(end)
-            now = traci.simulation.getTime()
+        now, early = drive(traci, controller, end, sampler)
         if sampler is not None and early:
             # nobody is left on the road: the remaining link counts are exactly zero
             sampler.counts[sampler.next:, sampler.link_cols] = 0.0
