@@ -42,8 +42,14 @@ def test_symmetric_signal_has_no_gain_and_falls_back(tmp_path):
     assert fb["value_learned"] - fb["value_own"] <= fb["margin"]
     assert fb["margin"] == pytest.approx(6.0 / 3600 * 60)  # one second of travel for each of the 60 agents
     assert fb["value_final"] == fb["value_own"]
-    assert not (run / "signals.add.xml").exists() and fb["omitted"] == ["signals.add.xml"]
-    assert "signals.add.xml" not in doc["outputs"]
+    # signals.add.xml holds the program's own timing, and says why
+    assert fb["omitted"] == [] and "signals.add.xml" in doc["outputs"]
+    text = (run / "signals.add.xml").read_text()
+    assert "the scenario's own programs, kept: the model predicts no gain above the margin" in text
+    import xml.etree.ElementTree as ET
+
+    tl = ET.fromstring(text).find("tlLogic")
+    assert [float(p.get("duration")) for p in tl.iter("phase")] == [ph.duration_s for ph in m.signals[0].phases]
     # prediction.csv is the prediction under the programs' own green shares
     rows = list(csv.reader(open(run / "prediction.csv")))
     pred = np.array([[float(x) for x in r[1:]] for r in rows[1:]])
@@ -128,7 +134,10 @@ def test_adaptive_programs_are_kept_even_where_fixed_time_would_gain(tmp_path):
     assert fb["adaptive_signals_kept"] == ["J"]
     # as it can be deployed, the learned policy is the program's own: no gain, fallback
     assert fb["considered"] == fb["fallen_back"] == ["signals"] and fb["predicted_gain"] == 0.0
-    assert not (run / "signals.add.xml").exists() and fb["omitted"] == ["signals.add.xml"]
+    # SUMO keeps running the adaptive program: the file names it and holds no program
+    text = (run / "signals.add.xml").read_text()
+    assert fb["omitted"] == [] and "adaptive programs SUMO keeps running as the scenario has them: J" in text
+    assert "<tlLogic" not in text
     # the learned greens moved, but what the outputs hold is the program's own
     assert float(opt.policy.sig.detach().abs().max()) > 0.1
     assert fb["value_final"] == pytest.approx(v0, rel=1e-6)

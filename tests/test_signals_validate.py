@@ -64,7 +64,8 @@ def test_optimized_signals_are_never_worse_than_the_own_programs(berlin_cut, tmp
     # the rule: the learned programs are written exactly when the model predicts a gain above the margin
     gain = fb["value_learned"] - fb["value_own"]
     assert (fb["fallen_back"] == ["signals"]) == (not gain > fb["margin"])
-    assert (run / "signals.add.xml").is_file() == (fb["fallen_back"] == [])
+    assert (run / "signals.add.xml").is_file()  # learned, or the programs' own with why
+    assert ("the scenario's own programs, kept" in (run / "signals.add.xml").read_text()) == (fb["fallen_back"] != [])
 
     rep = validate(run, tmp_path / "report", runs=SEEDS, baselines=("original",), workers=2, progress=False).report
     assert rep["failed"] == []

@@ -122,8 +122,10 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     Unless ``fallback_margin_s`` is None, the learned controls are first compared in
     the model with the scenario's own (:mod:`dedp_sumo.optim.fallback`): a control kind
     whose predicted gain is not above the margin (seconds of travel per agent) falls
-    back, and its SUMO-native file is not written (a stale one is removed), so that
-    replaying RUN_DIR runs the scenario's own programs, routes or schedule.
+    back, so that replaying RUN_DIR runs the scenario's own programs, routes or
+    schedule: ``signals.add.xml`` then holds the programs' own timings (a comment says
+    why), and a route file that would carry only the scenario's own is not written (a
+    stale one is removed).
     ``prediction.csv`` is the model's prediction under what the outputs hold.
     ``run.json`` records the decision under ``fallback``, and the model file relative
     to RUN_DIR with its sha256 (``bundle_model``: a copy in RUN_DIR;
@@ -150,22 +152,23 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     written = [POLICY, TRAINING, PREDICTION, PLOT]
     omitted = []
     if signal_kinds and model.signals:
-        if all(k in fallen for k in signal_kinds) or len(adaptive) == len(model.signals):
-            omitted.append(SIGNALS)
-        else:
-            from dedp_sumo.replay.sumo_outputs import write_signal_programs
+        # always a file SUMO loads: the learned programs, or the scenario's own with why
+        from dedp_sumo.replay.sumo_outputs import write_signal_programs
 
-            sig_model, green = model, tables["green"]
-            scale, shift = tables.get("cycle_scale"), tables.get("offset_shift")
-            if adaptive:
-                # only the fixed-time programs are rewritten; SUMO keeps running the others
-                keep = [i for i in range(len(model.signals)) if i not in adaptive]
-                rows = np.concatenate([np.arange(sum(len(s.green_phases) for s in model.signals[:i]),
-                                                 sum(len(s.green_phases) for s in model.signals[:i + 1])) for i in keep])
-                sig_model, green = replace(model, signals=tuple(model.signals[i] for i in keep)), np.asarray(green)[rows]
-                scale, shift = (None if a is None else np.asarray(a)[keep] for a in (scale, shift))
-            write_signal_programs(sig_model, green, tables["signal_interval_s"], rd.file(SIGNALS), scale, shift)
-            written.append(SIGNALS)
+        kept_own = all(k in fallen for k in signal_kinds)
+        sig_model, green = model, tables["green"]
+        scale, shift = tables.get("cycle_scale"), tables.get("offset_shift")
+        if adaptive:
+            # only the fixed-time programs are rewritten; SUMO keeps running the others
+            keep = [i for i in range(len(model.signals)) if i not in adaptive]
+            rows = np.concatenate([np.arange(sum(len(s.green_phases) for s in model.signals[:i]),
+                                             sum(len(s.green_phases) for s in model.signals[:i + 1])) for i in keep] or
+                                  [np.zeros(0, dtype=int)])
+            sig_model, green = replace(model, signals=tuple(model.signals[i] for i in keep)), np.asarray(green)[rows]
+            scale, shift = (None if a is None else np.asarray(a)[keep] for a in (scale, shift))
+        write_signal_programs(sig_model, green, tables["signal_interval_s"], rd.file(SIGNALS), scale, shift,
+                              why=_signals_note(decision, kept_own, [model.signals[i].id for i in sorted(adaptive)]))
+        written.append(SIGNALS)
     if ("departures" in opt.config.controls or "routes" in opt.config.controls) and model.agents:
         # the route file carries departures and routes; it is left out when every
         # kind it would carry is the scenario's own; so is a MATSim model's plans.xml.gz
@@ -191,6 +194,20 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
         doc["cycle_search"] = opt.cycle_search
     rd.write_meta(doc, Path(model_file), bundle=bundle_model)
     return tuple(written)
+
+
+def _signals_note(decision, kept_own: bool, adaptive: list[str]) -> str:
+    """The comment at the top of ``signals.add.xml``: whose programs it holds, and why."""
+    if kept_own:
+        gains = ", ".join(f"{k} {decision.per_kind[k]['gain']:.4g}" for k in decision.fallen_back if k in ("signals", CYCLES)
+                          and k in decision.per_kind)
+        note = (f"the scenario's own programs, kept: the model predicts no gain above the margin {decision.margin:.4g} "
+                f"utils ({gains}; run.json fallback)")
+    else:
+        note = "learned signal programs"
+    if adaptive:
+        note += f"; adaptive programs SUMO keeps running as the scenario has them: {', '.join(adaptive)}"
+    return note
 
 
 def write_trips(rd: RunDir, model, tables: dict, model_file: str, *, departures: bool, routes: bool = True) -> list[str]:
