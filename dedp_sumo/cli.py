@@ -134,6 +134,14 @@ def main(argv: Sequence[str] | None = None) -> int:
             warning = model.resolution_warning()
             if warning:
                 print(warning, file=sys.stderr)
+            from dedp_sumo.model.webster import replaced
+
+            if replaced(model):
+                cycles = [sp.cycle_s for sp in replaced(model)]
+                ids = ", ".join(sp.id for sp in replaced(model)[:5]) + (", ..." if len(replaced(model)) > 5 else "")
+                print(f"{args.output}: {len(cycles)} traffic light program(s) never switch within the horizon ({ids}); the "
+                      f"model runs Webster plans for the demand instead (cycles {min(cycles):g}-{max(cycles):g} s), which "
+                      f"optimize starts from and writes", file=sys.stderr)
             return 0
         return args.run(args)
     except DedpError as e:

@@ -1,0 +1,105 @@
+"""Programs that never switch within the horizon (scenarios meant for manual or
+external control) are replaced at import by Webster's plan for the modelled demand,
+and what optimize writes then switches in SUMO."""
+from __future__ import annotations
+
+import dataclasses
+import json
+import re
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from conftest import REPO, run_cli, sumo_env
+from dedp_sumo.model.core import SignalPhase
+from dedp_sumo.model.webster import PROGRAM_ID, movement_flows, never_switches, replace_never_switching, webster_program
+from models import signal_model
+
+
+def _stuck(model, seconds=10_000.0):
+    sp = model.signals[0]
+    phases = tuple(dataclasses.replace(p, duration_s=seconds, min_dur_s=min(p.min_dur_s, seconds), max_dur_s=seconds)
+                   for p in sp.phases)
+    return dataclasses.replace(model, signals=(dataclasses.replace(sp, phases=phases),))
+
+
+def test_a_program_never_switches_when_one_green_outlasts_the_horizon():
+    m = signal_model(steps=60, step_s=10.0)  # 600 s
+    assert not never_switches(m.signals[0], 600.0)
+    assert never_switches(_stuck(m).signals[0], 600.0)
+    assert never_switches(_stuck(m, 600.0).signals[0], 600.0) and not never_switches(_stuck(m, 599.0).signals[0], 600.0)
+    assert not never_switches(dataclasses.replace(_stuck(m).signals[0], kind="actuated"), 600.0)
+    one_green = dataclasses.replace(m.signals[0], phases=(SignalPhase("GG", 10_000, 5, 10_000),))
+    assert not never_switches(one_green, 600.0)  # nothing to switch to
+
+
+def test_webster_times_the_phases_from_the_demand():
+    # 40 vehicles on a and 20 on b in 600 s, saturation flow 0.5 veh/s: flow ratios
+    # 2/15 and 1/15, Y = 0.2; L = 2 x 3 s yellow + 2 x 2 s start-up = 10 s, so
+    # C = (1.5 L + 5) / (1 - Y) = 25 s, raised to the 30 s minimum; the 24 s of green
+    # are 5 s each plus the 14 s left in proportion 2:1
+    m = _stuck(signal_model(n_a=40, n_b=20, steps=60, step_s=10.0))
+    q = movement_flows(m)
+    assert sorted(q[q > 0]) == pytest.approx([20 / 600, 40 / 600])
+    sp = webster_program(m, 0, q)
+    assert sp.program_id == PROGRAM_ID
+    assert [p.duration_s for p in sp.phases] == [14.3, 3.0, 9.7, 3.0]
+    assert [p.state for p in sp.phases] == [p.state for p in m.signals[0].phases]
+    assert sp.phases[0].min_dur_s == 5.0 and sp.phases[0].max_dur_s == pytest.approx(30.0)
+    # congested approaches get the longest cycle
+    heavy = _stuck(signal_model(n_a=300, n_b=300, steps=60, step_s=10.0))
+    assert webster_program(heavy, 0, movement_flows(heavy)).cycle_s == pytest.approx(150.0, abs=0.2)
+
+
+def test_only_the_programs_that_never_switch_are_replaced():
+    m = signal_model()
+    assert replace_never_switching(m) is m
+    stuck = _stuck(m)
+    out = replace_never_switching(stuck)
+    assert out.signals[0].program_id == PROGRAM_ID and out.signals[0].cycle_s < 150.5
+    assert dataclasses.replace(out, signals=stuck.signals) == stuck  # nothing else changed
+
+
+@pytest.mark.sumo
+def test_a_grid_whose_programs_never_switch_gets_a_plan_that_switches_in_sumo(tmp_path, capsys):
+    src = REPO / "networks" / "grid"
+    net = re.sub(r'(<phase duration=")[0-9.]+(")', r"\g<1>10000\2", (src / "grid.net.xml").read_text())
+    (tmp_path / "stuck.net.xml").write_text(net)
+    shutil.copy(src / "grid.rou.xml", tmp_path / "stuck.rou.xml")
+    cfg = (src / "grid.sumocfg").read_text().replace("grid.net.xml", "stuck.net.xml").replace("grid.rou.xml", "stuck.rou.xml")
+    (tmp_path / "stuck grid.sumocfg").write_text(cfg.replace('<end value="3600"/>', '<end value="300"/>'))
+    model = tmp_path / "stuck.json.gz"
+    rc, _, err = run_cli(["import-network", tmp_path / "stuck grid.sumocfg", "--step", "5", "-o", model], capsys)
+    assert rc == 0 and "16 traffic light program(s) never switch within the horizon" in err, err
+    run = tmp_path / "run"
+    rc, _, err = run_cli(["optimize", model, "--controls", "signals", "--epochs", "0", "--no-progress", "-o", run], capsys)
+    assert rc == 0, err
+    tls = ET.parse(run / "signals.add.xml").getroot().findall("tlLogic")
+    assert len(tls) == 16
+    for tl in tls:
+        d = [float(p.get("duration")) for p in tl.iter("phase")]
+        assert 30 - 0.5 <= sum(d) <= 150.5 and max(d) < 150, d
+    # in SUMO every light now cycles through all its phases within two of its cycles
+    res = subprocess.run([sys.executable, "-c", _PHASES_SEEN, "-c", str(tmp_path / "stuck grid.sumocfg"), "-a",
+                          str(run / "signals.add.xml"), "--end", "310"], env=sumo_env(), capture_output=True, text=True,
+                         timeout=300)
+    seen = json.loads(res.stdout.split("PHASES ", 1)[1]) if "PHASES " in res.stdout else res.stderr
+    assert isinstance(seen, dict) and len(seen) == 16, seen
+    assert all(prog.startswith("dedp_") and n == 4 for prog, n in seen.values()), seen
+
+
+_PHASES_SEEN = r"""
+import json, sys
+import libsumo as traci
+traci.start(["sumo", *sys.argv[1:], "--no-step-log", "true", "--no-warnings", "true"])
+seen = {t: set() for t in traci.trafficlight.getIDList()}
+while traci.simulation.getTime() < 300:
+    traci.simulationStep()
+    for t in seen:
+        seen[t].add(traci.trafficlight.getPhase(t))
+print("PHASES " + json.dumps({t: [traci.trafficlight.getProgram(t), len(p)] for t, p in seen.items()}))
+traci.close()
+"""
