@@ -318,6 +318,12 @@ def test_closed_loop_sets_the_policy_greens_on_the_grid(tmp_path, sumo_home):
         assert doc["policies"][name]["arrived"] > 500  # traffic flows under every program
     value_log = json.loads((rep / "runs" / "dedp_value" / "seed0" / "metrics.json").read_text())["controller"]
     assert value_log["signals"] == 16 and value_log["switches"] > 16  # it switches on the counts it reads
+    # report.json records each controller's wall time per decision (the open-loop plans have none)
+    for name in ("dedp_closed_loop", "dedp_value"):
+        d = doc["policies"][name]["decision_ms"]
+        assert 0 < d["mean"] <= d["max"] and d["max_share_of_interval"] == pytest.approx(d["max"] / (1e3 * d["interval_s"]))
+    assert doc["policies"]["dedp_closed_loop"]["decision_ms"]["interval_s"] == 60.0
+    assert "decision_ms" not in doc["policies"]["dedp"] and "wall time per decision" in (rep / "report.md").read_text()
     # within the first 900 s interval the table's greens are the open-loop file's dedp_0, and
     # both start it at t = 0 in phase 0: SUMO then runs the very same signal timings
     cl, ol = doc["policies"]["dedp_closed_loop"], doc["policies"]["dedp"]

@@ -22,7 +22,6 @@ import os
 import shutil
 import sys
 import tempfile
-import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Sequence
@@ -170,23 +169,6 @@ def _stderr_lines():
             lines += [l.strip() for l in fh.read().decode(errors="replace").splitlines() if l.strip()]
 
 
-class _Timed:
-    """The controller with the wall time of each decision recorded."""
-
-    def __init__(self, controller):
-        self.inner = controller
-        self.interval_s = controller.interval_s
-        self.ms: list[float] = []
-
-    def step(self, traci, now: float) -> None:
-        t0 = time.perf_counter()
-        self.inner.step(traci, now)
-        self.ms.append((time.perf_counter() - t0) * 1e3)
-
-    def pending(self) -> int:
-        return self.inner.pending()
-
-
 def control(run_dir: Path, *, config: Path | None = None, gui: bool = False, controller: str = "auto",
             sumo_options: Sequence[str] = ()) -> ControlResult:
     """Run the scenario in SUMO with the run's controller; SUMO writes what
@@ -195,6 +177,7 @@ def control(run_dir: Path, *, config: Path | None = None, gui: bool = False, con
     from dedp_sumo.rundir import RunDir
 
     info = RunDir(run_dir).load()
+    decision_ms: list[float] = []
     work = Path(tempfile.mkdtemp(prefix="dedp-sumo-control-"))
     try:
         scenario = _scenario(info, work, config)
@@ -226,10 +209,9 @@ def control(run_dir: Path, *, config: Path | None = None, gui: bool = False, con
         try:
             _check_matches(traci, info, scenario)
             ctl.start(traci)
-            timed = _Timed(ctl)
             end_given = _value_of(opts, _given(opts), "--end")
             end = clock.seconds(end_given) if end_given is not None else scenario.end_s
-            now, _ = drive(traci, timed, end)
+            now, _ = drive(traci, ctl, end, decision_ms=decision_ms)
             ctl.finish(traci)
         finally:
             try:
@@ -238,8 +220,8 @@ def control(run_dir: Path, *, config: Path | None = None, gui: bool = False, con
                 pass
     finally:
         shutil.rmtree(work, ignore_errors=True)
-    ms = timed.ms or [0.0]
-    return ControlResult(plan.policy, float(now), len(timed.ms), sum(ms) / len(ms), max(ms), tuple(cmd))
+    ms = decision_ms or [0.0]
+    return ControlResult(plan.policy, float(now), len(decision_ms), sum(ms) / len(ms), max(ms), tuple(cmd))
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

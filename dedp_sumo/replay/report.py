@@ -53,6 +53,13 @@ def policy_table(results: Sequence[RunResult], order: Sequence[str], notes: Mapp
             entry[k] = iv["mean"]
             ci[k] = [iv["lo"], iv["hi"]]
         entry["interval95"] = ci
+        timed = [r.metrics for r in ok if r.metrics.get("decisions")]
+        if timed:
+            # a controller's wall time per decision: the mean over runs, and the longest
+            iv_s = timed[0]["decision_interval_s"]
+            longest = max(m["decision_ms_max"] for m in timed)
+            entry["decision_ms"] = {"mean": float(np.mean([m["decision_ms_mean"] for m in timed])), "max": longest,
+                                    "interval_s": iv_s, "max_share_of_interval": longest / (1e3 * iv_s)}
         entry["runs_ok"] = len(ok)
         entry["runs_failed"] = len(rs) - len(ok)
         entry["seeds"] = sorted(r.seed for r in rs)
@@ -90,6 +97,10 @@ def markdown(report: dict) -> str:
     for name, p in report["policies"].items():
         cells = [_fmt(p.get(k), p["interval95"].get(k), 2 if k in ("score", "reward") else 1) for k in keys]
         lines.append(f"| {name} | {p['runs_ok']}/{p['runs_ok'] + p['runs_failed']} | " + " | ".join(cells) + " |")
+    timed = {n: p["decision_ms"] for n, p in report["policies"].items() if p.get("decision_ms")}
+    if timed:
+        lines += ["", "Controllers' wall time per decision (2 cores are what SUMO and the controller share): " + "; ".join(
+            f"{n} {d['mean']:.1f} ms mean, {d['max']:.1f} ms max, every {d['interval_s']:g} s" for n, d in timed.items())]
     fid = report.get("fidelity") or {}
     lines += ["", "## Fidelity (model prediction vs SUMO, dedp policy, model units)", ""]
     if fid.get("r2") is not None or fid.get("mae") is not None:

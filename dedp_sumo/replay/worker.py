@@ -102,10 +102,12 @@ class _Sampler:
             self.next += 1
 
 
-def drive(traci: Any, controller: Any, end: float, sampler: "_Sampler | None" = None) -> tuple[float, bool]:
-    """Advance a started simulation to ``end``: the controller every ``interval_s``, the
-    sampler at its time points.  Stops early once no vehicle is left, in SUMO or held
-    by the controller.  Returns (the simulated time reached, whether it stopped early)."""
+def drive(traci: Any, controller: Any, end: float, sampler: "_Sampler | None" = None,
+          decision_ms: list[float] | None = None) -> tuple[float, bool]:
+    """Advance a started simulation to ``end``: the controller every ``interval_s`` (the
+    wall time of each decision appended to ``decision_ms``), the sampler at its time
+    points.  Stops early once no vehicle is left, in SUMO or held by the controller.
+    Returns (the simulated time reached, whether it stopped early)."""
     now = traci.simulation.getTime()
     iv = float(controller.interval_s) if controller is not None else math.inf
     next_ctrl = next_chunk = now
@@ -124,7 +126,10 @@ def drive(traci: Any, controller: Any, end: float, sampler: "_Sampler | None" = 
         if sampler is not None and sampler.due(now):
             sampler.record(traci, now)
         if controller is not None and next_ctrl <= now + 1e-6:
+            t0 = time.perf_counter()
             controller.step(traci, now)
+            if decision_ms is not None:
+                decision_ms.append((time.perf_counter() - t0) * 1e3)
             next_ctrl += iv
         if next_chunk <= now + 1e-6:
             next_chunk += CHUNK_S
@@ -167,6 +172,7 @@ def run(spec: RunSpec) -> dict:
         raise SimulationError(_error_line(stage / "sumo.log", e)) from None
     sampler = None
     controller_info: dict = {}
+    decision_ms: list[float] = []
     end = sc.end_s
     try:
         begin = traci.simulation.getTime()
@@ -186,7 +192,7 @@ def run(spec: RunSpec) -> dict:
                 sampler.next += 1  # before the simulation starts: not measured
         if controller is not None:
             controller.start(traci)
-        now, early = drive(traci, controller, end, sampler)
+        now, early = drive(traci, controller, end, sampler, decision_ms)
         if sampler is not None and early:
             # nobody is left on the road: the remaining link counts are exactly zero
             sampler.counts[sampler.next:, sampler.link_cols] = 0.0
@@ -227,6 +233,9 @@ def run(spec: RunSpec) -> dict:
         with atomic_write(out / "counts.npz", "wb") as fh:
             np.savez_compressed(fh, times=sampler.times, counts=sampler.counts.astype(np.float32), mapped=mapped,
                                 locations=np.array([l.id for l in model.locations]))
+    if decision_ms:
+        metrics.update(decisions=len(decision_ms), decision_ms_mean=float(np.mean(decision_ms)),
+                       decision_ms_max=float(np.max(decision_ms)), decision_interval_s=float(controller.interval_s))
     metrics["sim_end_s"] = end_time
     metrics["wall_s"] = time.perf_counter() - t_wall
     doc = {"policy": spec.plan.policy, "seed": spec.seed, "metrics": metrics, "controller": controller_info,
