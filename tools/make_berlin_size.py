@@ -50,7 +50,6 @@ from __future__ import annotations
 
 import argparse
 import gzip
-import heapq
 import io
 import json
 import math
@@ -67,6 +66,7 @@ if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
 from dedp_sumo.atomic import atomic_write  # noqa: E402
+from dedp_sumo.model.paths import shortest_paths  # noqa: E402
 
 AGENTS = 9178
 HOMES = 300
@@ -217,42 +217,48 @@ def subnetwork(links: list[Link], fraction: float) -> list[Link]:
 # --------------------------------------------------------------------------- routing
 
 
-def shortest_tree(links: list[Link], out_links: dict[str, list[int]], source_node: str):
-    """Free-flow Dijkstra from a node: (time, path length, incoming link) per node."""
-    dist = {source_node: 0.0}
-    metres = {source_node: 0.0}
-    prev: dict[str, int] = {}
-    heap = [(0.0, source_node)]
-    done = set()
-    while heap:
-        d, u = heapq.heappop(heap)
-        if u in done:
-            continue
-        done.add(u)
-        for li in out_links.get(u, ()):
-            l = links[li]
-            nd = d + l.tff
-            if nd < dist.get(l.to, math.inf) - 1e-12:
-                dist[l.to] = nd
-                metres[l.to] = metres[u] + l.length
-                prev[l.to] = li
-                heapq.heappush(heap, (nd, l.to))
-    return dist, metres, prev
+def link_graph(links: list[Link], out_links: dict[str, list[int]]):
+    """The node graph by index for :func:`shortest_paths`, nodes in id order (as the
+    string-keyed search this replaced broke ties), the fastest link per node pair."""
+    ids = sorted({l.frm for l in links} | {l.to for l in links})
+    pos = {n: i for i, n in enumerate(ids)}
+    via: dict[tuple[int, int], int] = {}
+    for n in ids:
+        for li in out_links.get(n, ()):
+            key = (pos[n], pos[links[li].to])
+            if key not in via or links[li].tff < links[via[key]].tff:
+                via[key] = li
+    adj: list[list[tuple[int, float]]] = [[] for _ in ids]
+    for (u, v), li in via.items():
+        adj[u].append((v, links[li].tff))
+    return pos, adj, via
+
+
+def shortest_tree(links: list[Link], graph, source_node: str):
+    """Free-flow shortest paths from a node: (node index by id, time per node index,
+    incoming link per node index)."""
+    pos, adj, via = graph
+    s = pos[source_node]
+    dist, pred, _ = shortest_paths(adj, s)
+    return pos, dist, {v: via[(u, v)] for v, u in enumerate(pred) if u >= 0}
 
 
 def route(links: list[Link], tree, start: int, end: int) -> tuple[list[int], float, float]:
     """Links after ``start`` up to and including ``end``: (route, free-flow s, metres)."""
-    dist, metres, prev = tree
-    target = links[end].frm
+    pos, dist, prev = tree
+    target = pos[links[end].frm]
     path = []
     v = target
-    while v != links[start].to:
+    while v != pos[links[start].to]:
         li = prev[v]
         path.append(li)
-        v = links[li].frm
+        v = pos[links[li].frm]
     path.reverse()
+    metres = 0.0  # summed from the source, as the tree did, so the files stay byte for byte
+    for li in path:
+        metres += links[li].length
     path.append(end)
-    return path, dist[target] + links[end].tff, metres[target] + links[end].length
+    return path, dist[target] + links[end].tff, metres + links[end].length
 
 
 # --------------------------------------------------------------------------- demand
@@ -305,7 +311,8 @@ def build(net_path: Path, fraction: float, seed: int, agents: int, homes: int, w
     attract = rng.gamma(2.0, 1.0, size=works)
     if agents > WORK_CAP * works:
         raise SystemExit(f"{agents} agents do not fit {works} work places of at most {WORK_CAP}; raise --works")
-    trees = {i: shortest_tree(links, out_links, links[i].to) for i in sorted(set(home_ix) | set(work_ix))}
+    graph = link_graph(links, out_links)
+    trees = {i: shortest_tree(links, graph, links[i].to) for i in sorted(set(home_ix) | set(work_ix))}
     to_work = {(h, w): route(links, trees[h], h, w) for h in home_ix for w in work_ix}
     workers = np.zeros(works, dtype=np.int64)
     persons = []

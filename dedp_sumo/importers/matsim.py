@@ -26,7 +26,6 @@ Conventions
 """
 from __future__ import annotations
 
-import heapq
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -38,6 +37,7 @@ from dedp_sumo.errors import ConfigError, DemandError, InputError, NetworkImport
 from dedp_sumo.importers import safexml
 from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model, check_sample_factor
 from dedp_sumo.model.core import VEHICLE_SPACE_M, ActivityParams, Location, Model, Scoring, TimeGrid
+from dedp_sumo.model.paths import path_to, shortest_paths
 
 DAY_S = 24 * 3600.0
 #: free-flow paths remembered per (start link, end link) for legs without a route
@@ -118,8 +118,12 @@ class MatsimNetwork:
     out_links: dict[str, list[str]] = field(default_factory=dict)  # node -> car links leaving it
     in_links: dict[str, list[str]] = field(default_factory=dict)  # node -> car links entering it
     by_nodes: dict[tuple[str, str], str] = field(default_factory=dict)  # (from, to) -> fastest car link
+    _adj: list[list[tuple[int, float]]] | None = field(default=None, init=False, repr=False, compare=False)
+    _ids: list[str] = field(default_factory=list, init=False, repr=False, compare=False)
+    _pos: dict[str, int] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def index(self) -> None:
+        self._adj = None
         self.out_links.clear()
         self.in_links.clear()
         self.by_nodes.clear()
@@ -136,30 +140,17 @@ class MatsimNetwork:
         path (Dijkstra over the link graph); None when ``end`` cannot be reached."""
         if start == end:
             return []
-        dist = {start: 0.0}
-        prev: dict[str, str] = {}
-        heap = [(0.0, 0, start)]
-        tie = 1
-        done: set[str] = set()
-        while heap:
-            d, _, u = heapq.heappop(heap)
-            if u in done:
-                continue
-            done.add(u)
-            if u == end:
-                path = [u]
-                while path[-1] in prev and prev[path[-1]] != start:
-                    path.append(prev[path[-1]])
-                path.reverse()
-                return path
-            for v in self.out_links.get(self.car_links[u].to_node, ()):
-                nd = d + self.car_links[v].free_flow_time_s
-                if nd < dist.get(v, math.inf):
-                    dist[v] = nd
-                    prev[v] = u
-                    heapq.heappush(heap, (nd, tie, v))
-                    tie += 1
-        return None
+        if self._adj is None:  # the link graph by index, built once
+            ids = self._ids = list(self.car_links)
+            pos = self._pos = {l: i for i, l in enumerate(ids)}
+            links = self.car_links
+            self._adj = [[(pos[v], links[v].free_flow_time_s) for v in self.out_links.get(links[u].to_node, ())] for u in ids]
+        s, e = self._pos[start], self._pos[end]
+        _, pred, done = shortest_paths(self._adj, s, (e,))
+        if not done[e]:
+            return None
+        ids = self._ids
+        return [ids[i] for i in path_to(pred, s, e)[1:]]
 
 
 _NET_ATTRS = ("length", "capacity", "freespeed", "permlanes")

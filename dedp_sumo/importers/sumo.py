@@ -51,7 +51,6 @@ What is read, and the approximations made (all deterministic):
 """
 from __future__ import annotations
 
-import heapq
 import dataclasses
 import math
 import re
@@ -67,6 +66,7 @@ from dedp_sumo.errors import ConfigError, DemandError, InputError, NetworkImport
 from dedp_sumo.importers.safexml import is_file, iter_elements
 from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model, check_sample_factor
 from dedp_sumo.model.core import VEHICLE_SPACE_M, Location, Model, Scoring, SignalPhase, SignalPlan, TimeGrid
+from dedp_sumo.model.paths import path_to, shortest_paths
 
 #: saturation flow per car lane when an edge has no ``capacity`` param (veh/s)
 LANE_SATURATION_VPS = 1800.0 / 3600.0
@@ -507,28 +507,7 @@ class Router:
     def tree(self, origin: int, targets: set[int]) -> tuple[array, bytearray]:
         """Dijkstra from ``origin`` until every target is settled: the predecessor
         array (-1: none) and the settled flags, 5 bytes per edge."""
-        n = len(self.ids)
-        adj = self._adj
-        dist = [math.inf] * n
-        pred = array("i", [-1]) * n
-        done = bytearray(n)
-        dist[origin] = 0.0
-        left = len(targets - {origin})
-        heap = [(0.0, origin)]
-        pop, push = heapq.heappop, heapq.heappush
-        while heap and left:
-            d, u = pop(heap)
-            if done[u]:
-                continue
-            done[u] = 1
-            if u in targets and u != origin:
-                left -= 1
-            for v, c in adj[u]:
-                nd = d + c
-                if nd < dist[v]:
-                    dist[v] = nd
-                    pred[v] = u
-                    push(heap, (nd, v))
+        _, pred, done = shortest_paths(self._adj, origin, targets)
         return pred, done
 
     def path(self, tree: tuple[array, bytearray], origin: int, target: int) -> tuple[str, ...] | None:
@@ -538,11 +517,8 @@ class Router:
         pred, done = tree
         if not done[target]:
             return None
-        p = [target]
-        while p[-1] != origin:
-            p.append(pred[p[-1]])
         ids = self.ids
-        return tuple(ids[i] for i in reversed(p))
+        return tuple(ids[i] for i in path_to(pred, origin, target))
 
     def paths(self, origin: int, targets: set[int]) -> dict[int, list[int]]:
         """Shortest path (edge indices, both ends included) to every reachable target."""

@@ -26,7 +26,6 @@ Only fixed-time (``static``) programs are moved; adaptive ones run as they are.
 """
 from __future__ import annotations
 
-import heapq
 import math
 from collections import defaultdict
 from dataclasses import dataclass
@@ -34,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dedp_sumo.model.core import Model
+from dedp_sumo.model.paths import shortest_paths
 
 PATTERNS = ("forward", "backward", "two_way")
 
@@ -60,22 +60,6 @@ def signal_travel_times(model: Model) -> dict[tuple[int, int], float]:
     return times
 
 
-def _shortest_paths(adj: dict[int, dict[int, float]], root: int) -> tuple[dict[int, float], dict[int, int]]:
-    """Dijkstra from ``root``: travel time to every signal it reaches, and each one's
-    predecessor on the way."""
-    dist, parent = {root: 0.0}, {root: root}
-    heap = [(0.0, root)]
-    while heap:
-        d, u = heapq.heappop(heap)
-        if d > dist[u]:
-            continue
-        for v, w in sorted(adj[u].items()):
-            if d + w < dist.get(v, math.inf) - 1e-9:
-                dist[v], parent[v] = d + w, u
-                heapq.heappush(heap, (d + w, v))
-    return dist, parent
-
-
 @dataclass(frozen=True)
 class Progression:
     """The signal graph's shortest-path trees, one per connected group of fixed-time
@@ -94,19 +78,23 @@ class Progression:
             if movable[a] and movable[b]:
                 w = min(tau, adj[a].get(b, math.inf))
                 adj[a][b] = adj[b][a] = w
+        n = len(model.signals)
+        arcs = [list(adj[u].items()) for u in range(n)]
         trees, seen = [], set()
-        for start in range(len(model.signals)):
+        for start in range(n):
             if start in seen or not adj[start]:
                 continue
             # a peripheral signal by two sweeps (the farthest from the farthest; the
             # lower index of the two ends): an end of a corridor, a corner of a grid
-            d0, _ = _shortest_paths(adj, start)
-            seen |= set(d0)
-            u = max(sorted(d0), key=d0.get)
-            du, _ = _shortest_paths(adj, u)
-            root = min(u, max(sorted(du), key=du.get))
-            dist, parent = _shortest_paths(adj, root)
-            order = sorted(dist, key=lambda v: (dist[v], v))
+            d0 = shortest_paths(arcs, start)[0]
+            group = [v for v in range(n) if d0[v] < math.inf]
+            seen.update(group)
+            u = max(group, key=d0.__getitem__)
+            du = shortest_paths(arcs, u)[0]
+            root = min(u, max(group, key=du.__getitem__))
+            dist, pred, _ = shortest_paths(arcs, root)
+            parent = {v: (pred[v] if v != root else root) for v in group}
+            order = sorted(group, key=lambda v: (dist[v], v))
             trees.append(tuple((v, parent[v], adj[parent[v]].get(v, 0.0), dist[v]) for v in order))
         return cls(np.array([s.offset_s for s in model.signals], dtype=float), tuple(trees))
 

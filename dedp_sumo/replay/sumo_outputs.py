@@ -11,8 +11,7 @@
 """
 from __future__ import annotations
 
-import heapq
-import math
+from array import array
 from collections import defaultdict
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
@@ -22,6 +21,7 @@ import numpy as np
 from dedp_sumo.atomic import atomic_write
 from dedp_sumo.importers.matsim_to_sumo import stop_lane, sumo_lanes
 from dedp_sumo.model.core import Model
+from dedp_sumo.model.paths import shortest_paths
 
 
 def _fmt(x: float) -> str:
@@ -111,45 +111,30 @@ class _Router:
 
     def __init__(self, model: Model):
         self.model = model
-        self.pred: dict[int, list[int]] = defaultdict(list)
+        locs = model.locations
+        # reversed arcs: the cost of a path is the free-flow time of every link it enters
+        self.rev: list[list[tuple[int, float]]] = [[] for _ in locs]
         for e in model.events:
             if e.kind == "move":
-                self.pred[e.dst].append(e.src)
-        self.toward: dict[int, dict[int, int]] = {}  # destination -> {location: next hop}
-        self.cost: dict[int, dict[int, float]] = {}  # destination -> {location: free-flow time to it}
+                self.rev[e.dst].append((e.src, locs[e.dst].free_flow_time_s))
+        self.toward: dict[int, array] = {}  # destination -> every location's next hop (-1: none)
+        self.cost: dict[int, list[float]] = {}  # destination -> every location's free-flow time to it
 
-    def _tree(self, b: int) -> tuple[dict[int, int], dict[int, float]]:
-        locs = self.model.locations
-        # the cost of a path is the free-flow time of every link it enters
-        dist = {b: 0.0}
-        nxt: dict[int, int] = {b: b}
-        pq = [(0.0, b)]
-        while pq:
-            d, v = heapq.heappop(pq)
-            if d > dist[v]:
-                continue
-            nd = d + locs[v].free_flow_time_s
-            for u in self.pred.get(v, ()):
-                if nd < dist.get(u, math.inf):
-                    dist[u], nxt[u] = nd, v
-                    heapq.heappush(pq, (nd, u))
-        return nxt, dist
-
-    def _towards(self, b: int) -> dict[int, int]:
+    def _towards(self, b: int) -> array:
         tree = self.toward.get(b)
         if tree is None:
-            tree, self.cost[b] = self._tree(b)
+            self.cost[b], tree, _ = shortest_paths(self.rev, b)
             self.toward[b] = tree
         return tree
 
     def distance(self, a: int, b: int) -> float:
         """Free-flow time from location ``a`` (leaving it) to ``b``; inf if unreachable."""
         self._towards(b)
-        return self.cost[b].get(a, math.inf)
+        return self.cost[b][a]
 
     def path(self, a: int, b: int) -> list[int] | None:
         tree = self._towards(b)
-        if a not in tree:
+        if a != b and tree[a] < 0:
             return None
         p = [a]
         while p[-1] != b:
