@@ -369,6 +369,31 @@ def begin_pass(policy) -> None:
         fn()
 
 
+def _fused(engine: Engine, policy: Policy, betas):
+    """The fused engine and the policy's schedule when this pass runs fused (see
+    :func:`dedp_sumo.inference.fused.fused_for`), else None: the torch path."""
+    if engine.options.engine != "fused":
+        return None
+    from dedp_sumo.inference.fused import fused_for
+
+    return fused_for(engine, policy, betas)
+
+
+def _fused_value(cm: CompiledModel, objective: "Objective", mean: torch.Tensor, departed: torch.Tensor) -> torch.Tensor:
+    """The objective from a whole pass's means [H+1, M] and departures [H+1, D]: what
+    the step core sums step by step (and the activity score's sums, linear in them)."""
+    w = objective.step_reward(cm) * objective.weights(cm.H, cm.device, cm.dtype)[None, :]  # [M, H+1]
+    value = (w.T * mean).sum()
+    act = objective.activity
+    if act is not None:
+        here = mean[1:, act.pos]  # time points 1..H, as the step core adds them
+        pending = act.users - here
+        if departed.numel():
+            pending = pending - departed[1:, act.dep] * act.dep_mask
+        value = value + act.total(((act.open_h[:, 1:].T * here).sum(0), (act.late_h[:, 1:].T * pending).sum(0)))
+    return value
+
+
 @dataclass
 class Trajectory:
     alphas: list[list[torch.Tensor]]  # [H+1] x buckets x [n, S]
@@ -406,6 +431,12 @@ def forward_messages(engine: Engine, policy: Policy, betas=None, objective: Obje
     objective = objective or Objective()
     weights, act = objective.step_weights(cm), objective.activity
     begin_pass(policy)
+    fused = _fused(engine, policy, betas)
+    if fused is not None:
+        fe, sched = fused
+        mean, departed, flows, alphas = fe.run(*sched)
+        value = _fused_value(cm, objective, mean, departed)
+        return Trajectory(fe.alphas_per_bucket(alphas.numpy()), mean, flows, departed, float(value), None)
     alphas = initial_marginals(cm)
     m = means(cm, alphas)
     departed = torch.zeros(engine.n_dep, dtype=cm.dtype, device=cm.device)
@@ -540,6 +571,11 @@ def ep_value(engine: Engine, policy: Policy, betas=None, objective: Objective | 
     objective = objective or Objective()
     weights, act = objective.step_weights(cm), objective.activity
     begin_pass(policy)
+    fused = _fused(engine, policy, betas)
+    if fused is not None:
+        fe, sched = fused
+        mean, departed, _, _ = fe.run(*sched)
+        return _fused_value(cm, objective, mean, departed)
     # leaves that require grad keep every chunk on the same compiled graph
     alphas = [a.requires_grad_(torch.is_grad_enabled()) for a in initial_marginals(cm)]
     value = (weights[0] * means(cm, alphas)).sum()

@@ -14,7 +14,10 @@ from typing import Mapping
 from dedp_sumo.errors import ConfigError
 
 _ENV = {"compile": "DEDP_COMPILE", "compile_work": "DEDP_COMPILE_WORK", "fit_buckets": "DEDP_FIT_BUCKETS",
-        "activation_budget": "DEDP_ACTIVATION_BUDGET", "keep_graph_work": "DEDP_KEEP_GRAPH_WORK"}
+        "activation_budget": "DEDP_ACTIVATION_BUDGET", "keep_graph_work": "DEDP_KEEP_GRAPH_WORK",
+        "engine": "DEDP_ENGINE"}
+#: the implementations of a pass (EngineOptions.engine)
+ENGINES = ("torch", "fused")
 _FALSE = ("0", "false", "no")
 
 
@@ -31,6 +34,13 @@ class EngineOptions:
     #: below this many kernel entries per pass the whole autograd graph is kept (no
     #: checkpoint recompute; the saved tensors cost about 16 bytes per entry)
     keep_graph_work: float = 2e7
+    #: "fused": a mean-field pass of a schedule policy on the CPU runs as one numba call
+    #: (inference/fused.py), every other pass on torch; "torch": every pass on torch
+    engine: str = "torch"
+
+    def __post_init__(self):
+        if self.engine not in ENGINES:
+            raise ConfigError(f"engine {self.engine!r}: choose one of {', '.join(ENGINES)}")
 
     @classmethod
     def from_env(cls, env: Mapping[str, str] | None = None) -> "EngineOptions":
@@ -39,6 +49,11 @@ class EngineOptions:
         for f in fields(cls):
             raw = env.get(_ENV[f.name])
             if raw is None or raw.strip() == "":
+                continue
+            if f.name == "engine":
+                values[f.name] = raw.strip().lower()
+                if values[f.name] not in ENGINES:
+                    raise ConfigError(f"{_ENV[f.name]}={raw}: choose one of {', '.join(ENGINES)}")
                 continue
             if f.name in ("compile", "fit_buckets"):
                 values[f.name] = raw.strip().lower() not in _FALSE

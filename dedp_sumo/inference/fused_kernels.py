@@ -1,0 +1,629 @@
+"""The fused engine's numba kernels: a whole mean-field pass and its adjoint.
+
+Each function reproduces one step of ``Engine._core_eager`` (betas None) on flat
+arrays, in float64: the release rule, the event demand with the signal cap, the
+prefix-form acceptance (with the binomial buckets' grid interpolation), the leave
+tables, the thinning and arrival kernels of the exact buckets, the binomial buckets'
+step and projection, the normalisation, means and departures.  The adjoint is the
+reverse sweep of the same steps; each step's intermediates are recomputed from the
+stored marginals.  At every non-smooth point it takes the branch torch autograd
+takes: clamp passes the gradient on its closed interval, minimum and maximum split
+it on ties, where() sends it to the selected branch only, and the acceptance's
+floor index carries none.
+
+Binomial pmfs are built as ``C(n, k) x^k y^(n - k)`` from power tables rather than
+``exp`` of their logarithm (the same function to rounding, an order of magnitude
+cheaper); a power below TINY ends its table, so denormals never enter the loops.
+
+Static tables travel in a namedtuple (:class:`Static`, built by ``fused.py``); the
+workspace of one step in another (:class:`Work`).
+"""
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+from numba import njit
+
+#: the kernel's clamps (kernel.py: ``_log``, the normalisation, pin)
+EPS = 1e-30
+#: backlog_fraction's clamp on the people present
+PRESENT_EPS = 1e-9
+#: a power table ends (zeros) below this: the terms it would hold carry no
+#: probability, and denormal arithmetic is two orders of magnitude slower
+TINY = 1e-300
+
+Static = namedtuple("Static", [
+    "M", "E", "P", "D", "NS", "SL", "has_g", "planned",
+    # per location (flat order)
+    "loc_off", "loc_S", "loc_K", "loc_fam", "loc_G", "loc_goff", "is_link", "p_ff", "capc", "linkrow", "dep_of_loc",
+    # per event
+    "ev_src", "ev_dst", "ev_sig", "ev_doff", "ev_roff", "ev_nc",
+    # signal incidence
+    "ph_e", "ph_p",
+    # links' acceptance: location, receiving R(y) [L, SL], capacity, storage
+    "link_loc", "recv", "link_cap", "link_stor",
+    # departures: facility of each control, events that are departures and their control
+    "dep_pos", "dep_ev", "dep_ctrl",
+    # binomial coefficients C(n, k) [Smax, Smax]; grids: counts and hat weights [G, S]
+    "binom", "grid_k", "grid_w", "grid_woff",
+])
+
+Work = namedtuple("Work", [
+    "pdep", "pdep_raw", "gE", "gE_raw", "d", "dem", "Dm", "F", "T", "dv", "rho", "rhof", "leave", "inm",
+    "pw1", "pw2", "surv", "dprob_raw", "present",
+    # adjoint
+    "g_d", "g_dem", "g_D", "g_F", "g_T", "g_rhof", "g_leave", "g_inm", "g_pdep", "g_gE", "g_flows",
+    "g_surv", "g_nxt",
+])
+
+
+@njit(cache=True)
+def _powers(out, x, n):
+    """out[0..n] = x^0..x^n, zero once below TINY."""
+    v = 1.0
+    for i in range(n + 1):
+        out[i] = v
+        v = v * x
+        if v < TINY:
+            v = 0.0
+    return out
+
+
+@njit(cache=True)
+def _means(st, a, out):
+    for i in range(st.M):
+        o = st.loc_off[i]
+        s = 0.0
+        for k in range(st.loc_S[i]):
+            s += k * a[o + k]
+        out[i] = s
+
+
+@njit(cache=True)
+def _sending(st, i, k, pdep):
+    if st.is_link[i]:
+        x = k * st.p_ff[i]
+        return x if x < st.capc[i] else st.capc[i]
+    return k * pdep[i]
+
+
+@njit(cache=True)
+def _ystar_index(st, r, xp):
+    """Column of the acceptance tables for demand xp (no gradient: the floor)."""
+    SL = st.SL
+    if st.link_cap[r] >= xp:
+        y = np.floor(st.link_stor[r] - xp)
+    else:
+        y = -1.0
+    if y < -1.0:
+        y = -1.0
+    if y > SL - 1:
+        y = SL - 1.0
+    return int(y) + 1
+
+
+@njit(cache=True)
+def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
+    """event_flows in mean field: fills w (d, dem, D, tables, rho, leave) and flows [E]."""
+    M, E, SL = st.M, st.E, st.SL
+    D = st.D
+    # departure probabilities: given, or by the release rule (kernel.backlog_fraction)
+    for c in range(D):
+        if st.planned:
+            pres = mean_t[st.dep_pos[c]]
+            w.present[c] = pres
+            due = dep[c] - departed[c]
+            raw = due / (pres if pres > PRESENT_EPS else PRESENT_EPS) if pres > PRESENT_EPS else 0.0
+            w.dprob_raw[c] = raw
+        else:
+            w.dprob_raw[c] = dep[c]
+    for i in range(M):
+        c = st.dep_of_loc[i]
+        if c >= 0:
+            raw = w.dprob_raw[c]
+            if st.planned:  # backlog_fraction's clamp, then departure_probability's
+                raw = min(max(raw, 0.0), 1.0)
+            w.pdep_raw[i] = raw
+            w.pdep[i] = min(max(raw, 0.0), 1.0)
+        else:
+            w.pdep_raw[i] = 0.0
+            w.pdep[i] = 0.0
+    if st.has_g:
+        for e in range(E):
+            w.gE_raw[e] = 0.0
+        for q in range(len(st.ph_e)):
+            w.gE_raw[st.ph_e[q]] += green[st.ph_p[q]]
+        for e in range(E):
+            w.gE[e] = min(w.gE_raw[e], 1.0)
+    # demand given the own count, and the expected demand
+    for e in range(E):
+        i = st.ev_src[e]
+        o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
+        capv = w.gE[e] * st.capc[i] if (st.has_g and st.ev_sig[e]) else 0.0
+        s = 0.0
+        for k in range(S):
+            x = split[e] * _sending(st, i, k, w.pdep)
+            if st.has_g and st.ev_sig[e] and capv < x:
+                x = capv
+            w.d[doff + k] = x
+            s += a[o + k] * x
+        w.dem[e] = s
+    for i in range(M):
+        w.Dm[i] = 0.0
+    for e in range(E):
+        w.Dm[st.ev_dst[e]] += w.dem[e]
+    # acceptance tables: P(Y < i) and sum_{y >= i} q(y) R(y) per link
+    S1 = SL + 1
+    for r in range(len(st.link_loc)):
+        i = st.link_loc[r]
+        o, S = st.loc_off[i], st.loc_S[i]
+        cum = 0.0
+        w.F[r * S1] = 0.0
+        for y in range(SL):
+            cum += a[o + y] if y < S else 0.0
+            w.F[r * S1 + y + 1] = cum
+        tail = 0.0
+        w.T[r * S1 + SL] = 0.0
+        for y in range(SL - 1, -1, -1):
+            tail += (a[o + y] if y < S else 0.0) * st.recv[r, y]
+            w.T[r * S1 + y] = tail
+    for i in range(w.leave.shape[0]):
+        w.leave[i] = 0.0
+    for e in range(E):
+        i, j = st.ev_src[e], st.ev_dst[e]
+        o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
+        nc = st.ev_nc[e]
+        s = 0.0
+        if nc > 0:
+            r = st.linkrow[j]
+            roff = st.ev_roff[e]
+            base = w.Dm[j] - w.dem[e]
+            G = st.loc_G[i]
+            for c in range(nc):
+                kk = st.grid_k[st.loc_goff[i] + c] if G > 0 else c
+                x = base + w.d[doff + kk]
+                w.dv[roff + c] = x
+                if x > 0:
+                    xp = x if x > EPS else EPS
+                    idx = _ystar_index(st, r, xp)
+                    w.rho[roff + c] = w.F[r * S1 + idx] + w.T[r * S1 + idx] / xp
+                else:
+                    w.rho[roff + c] = w.F[r * S1 + SL]
+            for k in range(S):
+                if G > 0:
+                    woff = st.grid_woff[i]
+                    rk = 0.0
+                    for c in range(nc):
+                        rk += w.rho[roff + c] * st.grid_w[woff + c * S + k]
+                else:
+                    rk = w.rho[roff + k]
+                w.rhof[doff + k] = rk
+                acc = w.d[doff + k] * rk
+                w.leave[o + k] += acc
+                s += a[o + k] * acc
+        else:
+            for k in range(S):
+                acc = w.d[doff + k]
+                w.leave[o + k] += acc
+                s += a[o + k] * acc
+        flows[e] = s
+
+
+@njit(cache=True)
+def _pin(free, inflow):
+    mx = free if free > inflow else inflow
+    den = mx if mx > EPS else EPS
+    return inflow / den
+
+
+@njit(cache=True)
+def _inflows(st, w, flows):
+    for i in range(st.M):
+        w.inm[i] = 0.0
+    for e in range(st.E):
+        w.inm[st.ev_dst[e]] += flows[e]
+
+
+@njit(cache=True)
+def propagate_forward(st, w, a, flows, out, zs):
+    """propagate: every location's projected kernel, normalised, into out [NS]; each
+    location's mass before the normalisation into zs [M] (the adjoint needs it)."""
+    M = st.M
+    _inflows(st, w, flows)
+    pw1, pw2, surv, B = w.pw1, w.pw2, w.surv, st.binom
+    for i in range(M):
+        o, S, K = st.loc_off[i], st.loc_S[i], st.loc_K[i]
+        inflow = w.inm[i]
+        nK = K if K < S - 1 else S - 1  # highest valid count
+        for k in range(S):
+            out[o + k] = 0.0
+        if st.loc_fam[i] == 1:  # binomial bucket: mean, then Binomial(K, m / K)
+            sv = 0.0
+            for k in range(S):
+                kept = k - w.leave[o + k]
+                sv += a[o + k] * (kept if kept > 0.0 else 0.0)
+            free = K - sv
+            free = free if free > 0.0 else 0.0
+            mean = sv + free * _pin(free, inflow)
+            th = mean / (K if K > 1 else 1)
+            th = min(max(th, 0.0), 1.0)
+            _powers(pw1, th if th > EPS else EPS, nK)
+            u = 1.0 - th
+            _powers(pw2, u if u > EPS else EPS, K)
+            for k in range(nK + 1):
+                out[o + k] = B[K, k] * pw1[k] * pw2[K - k]
+        else:
+            for s in range(S):
+                surv[s] = 0.0
+            for k in range(S):
+                ak = a[o + k]
+                if ak == 0.0:
+                    continue
+                p = w.leave[o + k] / (k if k > 1 else 1)
+                p = min(max(p, 0.0), 1.0)
+                q = 1.0 - p
+                _powers(pw1, p if p > EPS else EPS, k)
+                _powers(pw2, q if q > EPS else EPS, k)
+                for s in range(k + 1):
+                    surv[s] += ak * B[k, s] * pw2[s] * pw1[k - s]
+            free = 0.0
+            for s in range(S):
+                f = K - s
+                free += (f if f > 0 else 0) * surv[s]
+            pin = _pin(free, inflow)
+            _powers(pw1, pin if pin > EPS else EPS, nK)
+            u = 1.0 - pin
+            _powers(pw2, u if u > EPS else EPS, nK)
+            for s in range(nK + 1):
+                sv = surv[s]
+                if sv == 0.0:
+                    continue
+                F = K - s
+                for jj in range(F + 1):
+                    out[o + s + jj] += sv * B[F, jj] * pw1[jj] * pw2[F - jj]
+        z = 0.0
+        for k in range(S):
+            z += out[o + k]
+        zs[i] = z
+        zc = z if z > EPS else EPS
+        for k in range(S):
+            out[o + k] = out[o + k] / zc
+
+
+@njit(cache=True)
+def forward_pass(st, w, alpha0, split, green, dep, alphas, means, departed, flows, zs):
+    """The whole horizon: alphas [H+1, NS], means [H+1, M], departed [H+1, D], flows
+    [H, E], and the normalisers zs [H, M]."""
+    H = split.shape[0]
+    alphas[0, :] = alpha0
+    _means(st, alphas[0], means[0])
+    departed[0, :] = 0.0
+    for t in range(H):
+        flows_forward(st, w, alphas[t], split[t], green[t], dep[t], departed[t], means[t], flows[t])
+        propagate_forward(st, w, alphas[t], flows[t], alphas[t + 1], zs[t])
+        _means(st, alphas[t + 1], means[t + 1])
+        departed[t + 1, :] = departed[t]
+        for q in range(len(st.dep_ev)):
+            departed[t + 1, st.dep_ctrl[q]] += flows[t, st.dep_ev[q]]
+
+
+# --------------------------------------------------------------------------- adjoint
+
+
+@njit(cache=True)
+def _pin_backward(free, inflow, g_pin):
+    """(g_free, g_inflow) of pin = inflow / max(max(free, inflow), EPS)."""
+    mx = free if free > inflow else inflow
+    den = mx if mx > EPS else EPS
+    g_in = g_pin / den
+    g_mx = -g_pin * inflow / (den * den) if mx >= EPS else 0.0
+    if free > inflow:
+        return g_mx, g_in
+    if inflow > free:
+        return 0.0, g_in + g_mx
+    return 0.5 * g_mx, g_in + 0.5 * g_mx
+
+
+@njit(cache=True)
+def propagate_backward(st, w, a, anew, zs, g_new, g_a):
+    """Adjoint of propagate_forward: g_new (w.r.t. the normalised marginals) into
+    g_a (added) and w.g_leave, w.g_inm (set)."""
+    M = st.M
+    pw1, pw2, surv, B = w.pw1, w.pw2, w.surv, st.binom
+    gs, gn = w.g_surv, w.g_nxt
+    for i in range(M):
+        o, S, K = st.loc_off[i], st.loc_S[i], st.loc_K[i]
+        inflow = w.inm[i]
+        nK = K if K < S - 1 else S - 1
+        z = zs[i]
+        zc = z if z > EPS else EPS
+        # normalisation: new = nxt / zc, nxt = new * zc
+        dot = 0.0
+        for k in range(S):
+            dot += g_new[o + k] * anew[o + k]
+        corr = dot / zc if z >= EPS else 0.0  # sum g_new nxt / zc^2
+        for k in range(S):
+            gn[k] = g_new[o + k] / zc - corr
+            w.g_leave[o + k] = 0.0
+        if st.loc_fam[i] == 1:
+            sv = 0.0
+            for k in range(S):
+                kept = k - w.leave[o + k]
+                sv += a[o + k] * (kept if kept > 0.0 else 0.0)
+            free_raw = K - sv
+            free = free_raw if free_raw > 0.0 else 0.0
+            pin = _pin(free, inflow)
+            mean = sv + free * pin
+            Kc = K if K > 1 else 1
+            th_raw = mean / Kc
+            th = min(max(th_raw, 0.0), 1.0)
+            tc = th if th > EPS else EPS
+            u = 1.0 - th
+            uc = u if u > EPS else EPS
+            _powers(pw1, tc, nK)
+            _powers(pw2, uc, K)
+            gk, gm = 0.0, 0.0
+            for k in range(nK + 1):
+                v = gn[k] * B[K, k] * pw1[k] * pw2[K - k]
+                gk += v * k
+                gm += v * (K - k)
+            g_th = (gk / tc if th >= EPS else 0.0) - (gm / uc if u >= EPS else 0.0)
+            g_mean = g_th / Kc if (th_raw >= 0.0 and th_raw <= 1.0) else 0.0
+            g_sv = g_mean
+            g_free = g_mean * pin
+            gf2, g_in = _pin_backward(free, inflow, g_mean * free)
+            g_free += gf2
+            if free_raw >= 0.0:
+                g_sv -= g_free
+            w.g_inm[i] = g_in
+            for k in range(S):
+                kept = k - w.leave[o + k]
+                g_a[o + k] += g_sv * (kept if kept > 0.0 else 0.0)
+                if kept >= 0.0:
+                    w.g_leave[o + k] = -g_sv * a[o + k]
+        else:
+            # forward again: survivors
+            for s in range(S):
+                surv[s] = 0.0
+            for k in range(S):
+                ak = a[o + k]
+                if ak == 0.0:
+                    continue
+                p = w.leave[o + k] / (k if k > 1 else 1)
+                p = min(max(p, 0.0), 1.0)
+                q = 1.0 - p
+                _powers(pw1, p if p > EPS else EPS, k)
+                _powers(pw2, q if q > EPS else EPS, k)
+                for s in range(k + 1):
+                    surv[s] += ak * B[k, s] * pw2[s] * pw1[k - s]
+            free = 0.0
+            for s in range(S):
+                f = K - s
+                free += (f if f > 0 else 0) * surv[s]
+            pin = _pin(free, inflow)
+            pc = pin if pin > EPS else EPS
+            u = 1.0 - pin
+            uc = u if u > EPS else EPS
+            _powers(pw1, pc, nK)
+            _powers(pw2, uc, nK)
+            g_pc, g_uc = 0.0, 0.0
+            for s in range(S):
+                gs[s] = 0.0
+            for s in range(nK + 1):
+                F = K - s
+                U, Vj, Wj = 0.0, 0.0, 0.0
+                for jj in range(F + 1):
+                    v = gn[s + jj] * B[F, jj] * pw1[jj] * pw2[F - jj]
+                    U += v
+                    Vj += v * jj
+                    Wj += v * (F - jj)
+                gs[s] = U
+                g_pc += surv[s] * Vj
+                g_uc += surv[s] * Wj
+            g_pin = (g_pc / pc if pin >= EPS else 0.0) - (g_uc / uc if u >= EPS else 0.0)
+            g_free, g_in = _pin_backward(free, inflow, g_pin)
+            w.g_inm[i] = g_in
+            for s in range(S):
+                f = K - s
+                gs[s] += g_free * (f if f > 0 else 0)
+            # thinning: B[k, s] = C(k, s) q^s p^(k - s)
+            for k in range(S):
+                ak = a[o + k]
+                lv = w.leave[o + k]
+                kc = k if k > 1 else 1
+                p_raw = lv / kc
+                p = min(max(p_raw, 0.0), 1.0)
+                q = 1.0 - p
+                pp = p if p > EPS else EPS
+                qq = q if q > EPS else EPS
+                _powers(pw1, pp, k)
+                _powers(pw2, qq, k)
+                U, Vs, Wk = 0.0, 0.0, 0.0
+                for s in range(k + 1):
+                    v = gs[s] * B[k, s] * pw2[s] * pw1[k - s]
+                    U += v
+                    Vs += v * s
+                    Wk += v * (k - s)
+                g_a[o + k] += U
+                if ak == 0.0:
+                    continue
+                g_p = (ak * Wk / pp if p >= EPS else 0.0) - (ak * Vs / qq if q >= EPS else 0.0)
+                if p_raw >= 0.0 and p_raw <= 1.0:
+                    w.g_leave[o + k] = g_p / kc
+
+
+@njit(cache=True)
+def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green, g_dep, g_departed):
+    """Adjoint of flows_forward given w.g_leave, w.g_flows: gradients added to g_a
+    (sender and receiver views, the release rule's present), g_split, g_green, g_dep
+    and g_departed (the departures so far, read by the release rule)."""
+    M, E, SL = st.M, st.E, st.SL
+    S1 = SL + 1
+    for x in range(w.g_F.shape[0]):
+        w.g_F[x] = 0.0
+        w.g_T[x] = 0.0
+    for i in range(M):
+        w.g_D[i] = 0.0
+        w.g_pdep[i] = 0.0
+    for e in range(E):
+        w.g_dem[e] = 0.0
+        w.g_gE[e] = 0.0
+    # flows[e] = sum_k q acc; leave[k] += acc; acc = d rhof (into links) or d
+    for e in range(E):
+        i, j = st.ev_src[e], st.ev_dst[e]
+        o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
+        gf = w.g_flows[e]
+        nc = st.ev_nc[e]
+        for k in range(S):
+            gacc = w.g_leave[o + k] + gf * a[o + k]
+            if nc > 0:
+                rk = w.rhof[doff + k]
+                g_a[o + k] += gf * w.d[doff + k] * rk
+                w.g_d[doff + k] = gacc * rk
+                w.g_rhof[doff + k] = gacc * w.d[doff + k]
+            else:
+                g_a[o + k] += gf * w.d[doff + k]
+                w.g_d[doff + k] = gacc
+        if nc > 0:
+            r = st.linkrow[j]
+            roff = st.ev_roff[e]
+            G = st.loc_G[i]
+            woff = st.grid_woff[i]
+            for c in range(nc):
+                if G > 0:
+                    gr = 0.0
+                    for k in range(S):
+                        gr += w.g_rhof[doff + k] * st.grid_w[woff + c * S + k]
+                    kk = st.grid_k[st.loc_goff[i] + c]
+                else:
+                    gr = w.g_rhof[doff + c]
+                    kk = c
+                x = w.dv[roff + c]
+                if x > 0:
+                    xp = x if x > EPS else EPS
+                    idx = _ystar_index(st, r, xp)
+                    w.g_F[r * S1 + idx] += gr
+                    w.g_T[r * S1 + idx] += gr / xp
+                    gx = -gr * w.T[r * S1 + idx] / (xp * xp) if x >= EPS else 0.0
+                    w.g_D[j] += gx
+                    w.g_dem[e] -= gx
+                    w.g_d[doff + kk] += gx
+                else:
+                    w.g_F[r * S1 + SL] += gr
+    # the tables' cumulative sums, back to the receivers' marginals
+    for r in range(len(st.link_loc)):
+        i = st.link_loc[r]
+        o, S = st.loc_off[i], st.loc_S[i]
+        acc = 0.0
+        for y in range(SL - 1, -1, -1):
+            acc += w.g_F[r * S1 + y + 1]
+            if y < S:
+                g_a[o + y] += acc
+        acc = 0.0
+        for y in range(SL):
+            acc += w.g_T[r * S1 + y]
+            if y < S:
+                g_a[o + y] += acc * st.recv[r, y]
+    # D[j] = sum dem; dem[e] = sum_k q d
+    for e in range(E):
+        gdm = w.g_dem[e] + w.g_D[st.ev_dst[e]]
+        i = st.ev_src[e]
+        o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
+        for k in range(S):
+            w.g_d[doff + k] += gdm * a[o + k]
+            g_a[o + k] += gdm * w.d[doff + k]
+    # d = min(split sigma, g cap) (signalised) or split sigma
+    for e in range(E):
+        i = st.ev_src[e]
+        S, doff = st.loc_S[i], st.ev_doff[e]
+        sig_ev = st.has_g and st.ev_sig[e]
+        capv = w.gE[e] * st.capc[i] if sig_ev else 0.0
+        gsp, gcap = 0.0, 0.0
+        link = st.is_link[i]
+        for k in range(S):
+            gd = w.g_d[doff + k]
+            sg = _sending(st, i, k, w.pdep)
+            x = split[e] * sg
+            if sig_ev:
+                if x < capv:
+                    graw = gd
+                elif x > capv:
+                    graw = 0.0
+                    gcap += gd
+                else:
+                    graw = 0.5 * gd
+                    gcap += 0.5 * gd
+            else:
+                graw = gd
+            gsp += graw * sg
+            if not link:
+                w.g_pdep[i] += graw * split[e] * k
+        g_split[e] += gsp
+        if sig_ev:
+            w.g_gE[e] += gcap * st.capc[i]
+    if st.has_g:
+        for q in range(len(st.ph_e)):
+            e = st.ph_e[q]
+            if w.gE_raw[e] <= 1.0:
+                g_green[st.ph_p[q]] += w.g_gE[e]
+    # departure probabilities
+    for i in range(M):
+        c = st.dep_of_loc[i]
+        if c < 0:
+            continue
+        raw = w.pdep_raw[i]
+        if not (raw >= 0.0 and raw <= 1.0):
+            continue
+        g = w.g_pdep[i]
+        if st.planned:
+            br = w.dprob_raw[c]
+            if not (br >= 0.0 and br <= 1.0):
+                continue
+            pres = w.present[c]
+            if pres > PRESENT_EPS:
+                g_due = g / pres
+                g_dep[c] += g_due
+                g_departed[c] -= g_due
+                g_pres = -g * (dep[c] - departed[c]) / (pres * pres)
+                io = st.loc_off[st.dep_pos[c]]
+                for k in range(st.loc_S[st.dep_pos[c]]):
+                    g_a[io + k] += g_pres * k
+        else:
+            g_dep[c] += g
+
+
+@njit(cache=True)
+def adjoint_pass(st, w, alphas, means, departed, flows, zs, split, green, dep, g_means, g_departed, g_flows,
+                 g_split, g_green, g_dep):
+    """Reverse sweep: dL/d split [H, E], green [H, P], dep [H, D] (set) from dL/d
+    means [H+1, M], departed [H+1, D], flows [H, E]."""
+    H = split.shape[0]
+    NS = alphas.shape[1]
+    gA = np.zeros(NS)  # w.r.t. alpha_{t+1}
+    gA_t = np.zeros(NS)
+    gdep = g_departed[H].copy()  # w.r.t. departed_{t+1}
+    flows_t = np.zeros(st.E)
+    for t in range(H - 1, -1, -1):
+        # the means of alpha_{t+1}
+        for i in range(st.M):
+            o = st.loc_off[i]
+            gm = g_means[t + 1, i]
+            for k in range(st.loc_S[i]):
+                gA[o + k] += gm * k
+        flows_forward(st, w, alphas[t], split[t], green[t], dep[t], departed[t], means[t], flows_t)
+        _inflows(st, w, flows[t])
+        for x in range(NS):
+            gA_t[x] = 0.0
+        propagate_backward(st, w, alphas[t], alphas[t + 1], zs[t], gA, gA_t)
+        for e in range(st.E):
+            w.g_flows[e] = g_flows[t, e] + w.g_inm[st.ev_dst[e]]
+        for q in range(len(st.dep_ev)):
+            w.g_flows[st.dep_ev[q]] += gdep[st.dep_ctrl[q]]
+        g_split[t, :] = 0.0
+        g_green[t, :] = 0.0
+        g_dep[t, :] = 0.0
+        flows_backward(st, w, alphas[t], split[t], green[t], dep[t], departed[t], gA_t, g_split[t], g_green[t], g_dep[t], gdep)
+        for c in range(st.D):
+            gdep[c] += g_departed[t, c]
+        gA, gA_t = gA_t, gA
