@@ -50,6 +50,23 @@ def _np(x, dtype=np.float64):
     return np.ascontiguousarray(np.asarray(x), dtype=dtype)
 
 
+def _hats(W: np.ndarray):
+    """Per own count k, the (at most two) grid points whose hat functions cover it in
+    the interpolation weights W [G, S]: (c0, c1, w0, w1), each [S]."""
+    G, S = W.shape
+    c0, c1 = np.zeros(S, np.int64), np.zeros(S, np.int64)
+    w0, w1 = np.zeros(S), np.zeros(S)
+    for k in range(S):
+        nz = np.nonzero(W[:, k])[0]
+        if len(nz) > 2:
+            raise ValueError("an interpolation column with more than two weights")
+        if len(nz):
+            c0[k], w0[k] = nz[0], W[nz[0], k]
+            c1[k] = nz[-1]
+            w1[k] = W[nz[-1], k] if len(nz) == 2 else 0.0
+    return c0, c1, w0, w1
+
+
 class FusedEngine:
     """An Engine's static tables as numpy arrays, with the workspace of one step."""
 
@@ -63,9 +80,10 @@ class FusedEngine:
         loc_fam = np.zeros(M, np.int64)
         loc_G = np.zeros(M, np.int64)
         loc_goff = np.zeros(M, np.int64)
-        grid_woff = np.zeros(M, np.int64)
-        grid_k, grid_w = [], []
-        ng = nw = 0
+        grid_soff = np.zeros(M, np.int64)
+        grid_k, hats = [], []
+        ng = ns = 0
+        Gmax = 1
         off = 0
         self.blocks = []  # per bucket: (offset, n, S) in the flat state vector
         for b in cm.buckets:
@@ -80,11 +98,12 @@ class FusedEngine:
                     gk, W = _np(grid[0], np.int64), _np(grid[1])
                     loc_G[b.start:b.stop] = len(gk)
                     loc_goff[b.start:b.stop] = ng
-                    grid_woff[b.start:b.stop] = nw
+                    grid_soff[b.start:b.stop] = ns
                     grid_k.append(gk)
-                    grid_w.append(W.reshape(-1))
+                    hats.append(_hats(W))
                     ng += len(gk)
-                    nw += W.size
+                    ns += S
+                    Gmax = max(Gmax, len(gk))
             off += n * S
         self.NS = off
         self.Smax = max(b.size for b in cm.buckets)
@@ -117,7 +136,8 @@ class FusedEngine:
             link_stor=_np(ix.link_storage), dep_pos=_np(engine.dep_pos, np.int64), dep_ev=_np(engine.dep_events, np.int64),
             dep_ctrl=_np(engine.dep_events_ctrl, np.int64), binom=binom,
             grid_k=np.concatenate(grid_k) if grid_k else np.zeros(0, np.int64),
-            grid_w=np.concatenate(grid_w) if grid_w else np.zeros(0), grid_woff=grid_woff,
+            **{f"grid_{x}": (np.concatenate([h[j] for h in hats]) if hats else np.zeros(0, int if j < 2 else float))
+               for j, x in enumerate(("c0", "c1", "w0", "w1"))}, grid_soff=grid_soff,
         )
         T1 = L * (SL + 1)
         self.work = K.Work(
@@ -125,7 +145,7 @@ class FusedEngine:
             dv=f64(NR), rho=f64(NR), rhof=f64(ND), leave=f64(self.NS), inm=f64(M), pw1=f64(Sb + 1), pw2=f64(Sb + 1),
             surv=f64(Sb), dprob_raw=f64(D), present=f64(D),
             g_d=f64(ND), g_dem=f64(E), g_D=f64(M), g_F=f64(T1), g_T=f64(T1), g_rhof=f64(ND), g_leave=f64(self.NS),
-            g_inm=f64(M), g_pdep=f64(M), g_gE=f64(E), g_flows=f64(E), g_surv=f64(Sb), g_nxt=f64(Sb),
+            g_inm=f64(M), g_pdep=f64(M), g_gE=f64(E), g_flows=f64(E), g_surv=f64(Sb), g_nxt=f64(Sb), g_rho=f64(Gmax),
         )
         a0 = np.zeros(self.NS)
         x0 = _np(cm.x0)

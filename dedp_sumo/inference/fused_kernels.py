@@ -45,8 +45,9 @@ Static = namedtuple("Static", [
     "link_loc", "recv", "link_cap", "link_stor",
     # departures: facility of each control, events that are departures and their control
     "dep_pos", "dep_ev", "dep_ctrl",
-    # binomial coefficients C(n, k) [Smax, Smax]; grids: counts and hat weights [G, S]
-    "binom", "grid_k", "grid_w", "grid_woff",
+    # binomial coefficients C(n, k) [Smax, Smax]; grids: the counts, and per own count
+    # its two hat functions (grid points c0, c1 with weights w0, w1; from grid_soff)
+    "binom", "grid_k", "grid_c0", "grid_c1", "grid_w0", "grid_w1", "grid_soff",
 ])
 
 Work = namedtuple("Work", [
@@ -54,7 +55,7 @@ Work = namedtuple("Work", [
     "pw1", "pw2", "surv", "dprob_raw", "present",
     # adjoint
     "g_d", "g_dem", "g_D", "g_F", "g_T", "g_rhof", "g_leave", "g_inm", "g_pdep", "g_gE", "g_flows",
-    "g_surv", "g_nxt",
+    "g_surv", "g_nxt", "g_rho",
 ])
 
 
@@ -80,20 +81,23 @@ def _means(st, a, out):
         out[i] = s
 
 
-@njit(cache=True)
-def _sending(st, i, k, pdep):
-    if st.is_link[i]:
-        x = k * st.p_ff[i]
-        return x if x < st.capc[i] else st.capc[i]
-    return k * pdep[i]
+# the helpers called per entry take scalars and are inlined: a call passing the
+# Static namedtuple copies all of its array structs every time
 
 
-@njit(cache=True)
-def _ystar_index(st, r, xp):
+@njit(cache=True, inline="always")
+def _sending(link, p_ff, capc, k, pdep):
+    if link:
+        x = k * p_ff
+        return x if x < capc else capc
+    return k * pdep
+
+
+@njit(cache=True, inline="always")
+def _ystar_index(cap, stor, SL, xp):
     """Column of the acceptance tables for demand xp (no gradient: the floor)."""
-    SL = st.SL
-    if st.link_cap[r] >= xp:
-        y = np.floor(st.link_stor[r] - xp)
+    if cap >= xp:
+        y = np.floor(stor - xp)
     else:
         y = -1.0
     if y < -1.0:
@@ -143,7 +147,7 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
         capv = w.gE[e] * st.capc[i] if (st.has_g and st.ev_sig[e]) else 0.0
         s = 0.0
         for k in range(S):
-            x = split[e] * _sending(st, i, k, w.pdep)
+            x = split[e] * _sending(st.is_link[i], st.p_ff[i], st.capc[i], k, w.pdep[i])
             if st.has_g and st.ev_sig[e] and capv < x:
                 x = capv
             w.d[doff + k] = x
@@ -186,16 +190,15 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
                 w.dv[roff + c] = x
                 if x > 0:
                     xp = x if x > EPS else EPS
-                    idx = _ystar_index(st, r, xp)
+                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp)
                     w.rho[roff + c] = w.F[r * S1 + idx] + w.T[r * S1 + idx] / xp
                 else:
                     w.rho[roff + c] = w.F[r * S1 + SL]
+            so = st.grid_soff[i]
             for k in range(S):
                 if G > 0:
-                    woff = st.grid_woff[i]
-                    rk = 0.0
-                    for c in range(nc):
-                        rk += w.rho[roff + c] * st.grid_w[woff + c * S + k]
+                    rk = (w.rho[roff + st.grid_c0[so + k]] * st.grid_w0[so + k]
+                          + w.rho[roff + st.grid_c1[so + k]] * st.grid_w1[so + k])
                 else:
                     rk = w.rho[roff + k]
                 w.rhof[doff + k] = rk
@@ -210,7 +213,7 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
         flows[e] = s
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pin(free, inflow):
     mx = free if free > inflow else inflow
     den = mx if mx > EPS else EPS
@@ -311,7 +314,7 @@ def forward_pass(st, w, alpha0, split, green, dep, alphas, means, departed, flow
 # --------------------------------------------------------------------------- adjoint
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pin_backward(free, inflow, g_pin):
     """(g_free, g_inflow) of pin = inflow / max(max(free, inflow), EPS)."""
     mx = free if free > inflow else inflow
@@ -489,12 +492,18 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
             r = st.linkrow[j]
             roff = st.ev_roff[e]
             G = st.loc_G[i]
-            woff = st.grid_woff[i]
+            grho = w.g_rho
+            if G > 0:  # the hat interpolation, transposed
+                so = st.grid_soff[i]
+                for c in range(nc):
+                    grho[c] = 0.0
+                for k in range(S):
+                    g = w.g_rhof[doff + k]
+                    grho[st.grid_c0[so + k]] += g * st.grid_w0[so + k]
+                    grho[st.grid_c1[so + k]] += g * st.grid_w1[so + k]
             for c in range(nc):
                 if G > 0:
-                    gr = 0.0
-                    for k in range(S):
-                        gr += w.g_rhof[doff + k] * st.grid_w[woff + c * S + k]
+                    gr = grho[c]
                     kk = st.grid_k[st.loc_goff[i] + c]
                 else:
                     gr = w.g_rhof[doff + c]
@@ -502,7 +511,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
                 x = w.dv[roff + c]
                 if x > 0:
                     xp = x if x > EPS else EPS
-                    idx = _ystar_index(st, r, xp)
+                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp)
                     w.g_F[r * S1 + idx] += gr
                     w.g_T[r * S1 + idx] += gr / xp
                     gx = -gr * w.T[r * S1 + idx] / (xp * xp) if x >= EPS else 0.0
@@ -543,7 +552,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
         link = st.is_link[i]
         for k in range(S):
             gd = w.g_d[doff + k]
-            sg = _sending(st, i, k, w.pdep)
+            sg = _sending(st.is_link[i], st.p_ff[i], st.capc[i], k, w.pdep[i])
             x = split[e] * sg
             if sig_ev:
                 if x < capv:

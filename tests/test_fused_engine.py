@@ -1,0 +1,274 @@
+"""The fused engine (inference/fused.py) against the torch eager path it replaces.
+
+Same maths, other code: in float64 a whole mean-field pass's marginals, means,
+departures, flows and value agree to 1e-10 relative (each array against its largest
+entry), the gradient of the value to 1e-9, on every model in tests/models.py, a
+congested model with a binomial facility (its acceptance on the interpolation
+grid), a signal model under fluid and cycle timing, with the departures as a
+schedule (the release rule inside the pass) and as probabilities.  Central finite
+differences check the adjoint independently of torch; float32 agrees to 1e-5.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+import torch
+
+pytest.importorskip("numba")
+
+import models as M  # noqa: E402
+from dedp_sumo.inference import fused  # noqa: E402
+from dedp_sumo.inference.compiled import compile_model  # noqa: E402
+from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, ep_value, forward_messages  # noqa: E402
+from dedp_sumo.inference.kernel import ACCEPT_GRID, StepControls  # noqa: E402
+from dedp_sumo.inference.options import EngineOptions  # noqa: E402
+from dedp_sumo.inference.signal_timing import SignalTiming  # noqa: E402
+from dedp_sumo.model.build import RawMovement, build_model  # noqa: E402
+from dedp_sumo.model.core import Scoring, TimeGrid  # noqa: E402
+from dedp_sumo.model.reward import activity_terms  # noqa: E402
+from dedp_sumo.optim.policies import ControlMap, TablePolicy  # noqa: E402
+
+F64 = torch.float64
+
+
+def congested_binomial(n_agents=40, steps=40):
+    """40 agents leave one origin (a binomial facility: 64 states, acceptance on the
+    grid), planned two a second, into a link that stores 3 vehicles and drains slower
+    than they come."""
+    links = [M.link("a", 10.0, 5.0, 0.5, storage=3.0), M.link("b", 10.0, 5.0, 0.5, storage=3.0)]
+    return build_model(name="congested_binomial", source_format="test", source_files=["congested_binomial"], links=links,
+                       movements=[RawMovement("a", "b")], plans=M.trips(n_agents, ["a", "b"], spacing=0.5), signals=[],
+                       time=TimeGrid(0.0, 1.0, steps), scoring=Scoring())
+
+
+MODELS = {
+    "chain": M.chain_model,
+    "parallel": M.parallel_routes_model,
+    "signal": M.signal_model,
+    "commute": M.commute_model,
+    "bottleneck": M.bottleneck_model,
+    "merge": M.merge_model,
+    "competing_signal": M.competing_signal_model,
+    "congested_exit": M.congested_exit_model,
+    "diverge": M.diverge_model,
+    "congested_binomial": congested_binomial,
+    **{f"acc_{k}": v[0] for k, v in M.ACCURACY_MODELS.items()},
+}
+
+
+class DepProbSchedule:
+    """A schedule policy with the departures as per-step probabilities (no release
+    rule): dep_prob [H, D], split [H, E], green [H, P] are its parameters."""
+
+    def __init__(self, cm, seed=0):
+        g = torch.Generator().manual_seed(seed)
+        H, D = cm.H, cm.n_departures
+        self.dep = (0.1 + 0.4 * torch.rand(H, D, generator=g, dtype=cm.dtype)).requires_grad_()
+        # splits at most the scenario's, so that a link never sends more than its vehicles
+        # (leave / k above 1 is clamped: a kink that rounding decides)
+        self.split = (cm.split0 * (0.6 + 0.4 * torch.rand(H, cm.E, generator=g, dtype=cm.dtype))).requires_grad_()
+        self.green = (cm.phase_default * (0.7 + 0.6 * torch.rand(H, len(cm.phase_default), generator=g, dtype=cm.dtype))).requires_grad_()
+
+    def parameters(self):
+        return [self.dep, self.split, self.green]
+
+    def step_controls(self, t):
+        return StepControls(self.dep[t], self.split[t], self.green[t])
+
+    def __call__(self, t, mean, departed):
+        return self.step_controls(t)
+
+
+def _setup(model, dtype=F64, cycle=False, dep_prob=False, seed=1):
+    cm = compile_model(model, dtype=dtype)
+    pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long)
+    timing = SignalTiming(model, cm) if cycle and model.signals else None
+    eng = Engine(cm, pos, timing=timing, options=EngineOptions(compile=False, engine="torch"))
+    if dep_prob:
+        return cm, eng, DepProbSchedule(cm, seed)
+    cmap = ControlMap(model, cm, ("departures", "routes", "signals", "cycles"), route_interval_s=5 * model.time.step_s,
+                      signal_interval_s=3 * model.time.step_s, departure_interval_s=2 * model.time.step_s,
+                      cycle_control=timing is not None)
+    pol = TablePolicy(cmap)
+    g = torch.Generator().manual_seed(seed)
+    with torch.no_grad():  # away from the scenario's own controls, so that every kind of control has a gradient
+        for p in pol.parameters():
+            if p.requires_grad:
+                p.add_(0.5 * torch.randn(p.shape, generator=g, dtype=p.dtype))
+    return cm, eng, pol
+
+
+def _objective(model, cm):
+    terms = activity_terms(model)
+    return Objective(activity=ActivityScore(terms, cm)) if terms is not None else Objective()
+
+
+def _on(eng, impl):
+    eng.options = replace(eng.options, engine=impl)
+    return eng
+
+
+def _rel(a, b):
+    a, b = torch.as_tensor(a, dtype=F64), torch.as_tensor(b, dtype=F64)
+    if not b.numel():
+        return 0.0
+    return float((a - b).abs().max() / b.abs().max().clamp(min=1e-300))
+
+
+def _forward_both(model, **kw):
+    cm, eng, pol = _setup(model, **kw)
+    obj = _objective(model, cm)
+    tr = forward_messages(_on(eng, "torch"), pol, None, obj)
+    tf = forward_messages(_on(eng, "fused"), pol, None, obj)
+    return cm, tr, tf
+
+
+def _flat(alphas):
+    return torch.cat([a.reshape(-1) for a in alphas])
+
+
+def _forward_errors(tr, tf):
+    return {"mean": _rel(tf.mean, tr.mean), "departed": _rel(tf.departed, tr.departed), "flows": _rel(tf.flows, tr.flows),
+            "alphas": max(_rel(_flat(x), _flat(y)) for x, y in zip(tf.alphas, tr.alphas)),
+            "value": abs(tf.value - tr.value) / max(abs(tr.value), 1e-300)}
+
+
+CASES = [(name, False, False) for name in sorted(MODELS)] + [
+    ("signal", True, False), ("competing_signal", True, False), ("acc_signal", True, False),
+    ("signal", False, True), ("signal", True, True), ("parallel", False, True), ("congested_binomial", False, True)]
+
+
+def _id(case):
+    name, cycle, dep_prob = case
+    return f"{name}{'-cycle' if cycle else ''}{'-dep_prob' if dep_prob else ''}"
+
+
+def test_the_fused_path_runs():
+    """The agreement tests compare something: the option routes these passes to numba."""
+    model = M.signal_model(steps=10)
+    cm, eng, pol = _setup(model)
+    from dedp_sumo.inference.ep import begin_pass
+
+    begin_pass(pol)
+    assert fused.fused_for(_on(eng, "fused"), pol, None) is not None
+    assert fused.fused_for(_on(eng, "torch"), pol, None) is None
+    assert fused.fused_for(_on(eng, "fused"), pol, [[]]) is None  # EP tilts: torch
+
+
+def test_congested_binomial_model_is_what_it_claims(monkeypatch):
+    """A binomial bucket on the acceptance grid, and a receiving limit that binds."""
+    import dedp_sumo.inference.kernel as K
+
+    model = congested_binomial()
+    cm = compile_model(model, dtype=F64)
+    assert any(b.family == "binomial" and b.size > ACCEPT_GRID for b in cm.buckets)
+    lowest = []
+    real = K.acceptance
+    monkeypatch.setattr(K, "acceptance", lambda *a: lowest.append(float((r := real(*a)).min())) or r)
+    _, eng, pol = _setup(model)
+    forward_messages(eng, pol)
+    assert min(lowest) < 0.5
+
+
+@pytest.mark.parametrize("case", CASES, ids=_id)
+def test_forward_agrees_with_torch_float64(case):
+    name, cycle, dep_prob = case
+    _, tr, tf = _forward_both(MODELS[name](), cycle=cycle, dep_prob=dep_prob)
+    err = _forward_errors(tr, tf)
+    print(f"\n{_id(case)}: " + ", ".join(f"{k} {v:.1e}" for k, v in err.items()))
+    assert all(v <= 1e-10 for v in err.values()), err
+    assert float(tr.flows.abs().max()) > 0
+
+
+def _value_grad(eng, pol, obj):
+    params = [p for p in pol.parameters() if p.requires_grad]
+    for p in params:
+        p.grad = None
+    v = ep_value(eng, pol, None, obj)
+    v.backward()
+    return float(v.detach()), torch.cat([p.grad.reshape(-1) if p.grad is not None else torch.zeros(p.numel(), dtype=p.dtype)
+                                         for p in params])
+
+
+#: the table policy's controls do not move these models' value (their departures wait
+#: for a full link whatever the plan): their gradients are checked with dep_prob
+STILL = ("congested_binomial", "congested_exit", "acc_congested_exit", "acc_chain_saturated")
+GRAD_CASES = [c for c in CASES if not (c[0] in STILL and not c[2])] + [(n, False, True) for n in STILL[1:]]
+
+
+@pytest.mark.parametrize("case", GRAD_CASES, ids=_id)
+def test_gradient_agrees_with_torch_autograd(case):
+    name, cycle, dep_prob = case
+    model = MODELS[name]()
+    cm, eng, pol = _setup(model, cycle=cycle, dep_prob=dep_prob)
+    obj = _objective(model, cm)
+    vt, gt = _value_grad(_on(eng, "torch"), pol, obj)
+    vf, gf = _value_grad(_on(eng, "fused"), pol, obj)
+    scale = float(gt.abs().max())
+    err = float((gf - gt).abs().max()) / max(scale, 1e-300)
+    print(f"\n{_id(case)}: value {abs(vf - vt) / abs(vt):.1e}, grad {err:.1e} (|grad| {scale:.2e})")
+    assert abs(vf - vt) <= 1e-10 * abs(vt)
+    assert scale > 1e-9 * abs(vt)  # a gradient to compare
+    assert float((gf - gt).abs().max()) <= 1e-9 * scale
+
+
+@pytest.mark.parametrize("case", [("parallel", False, False), ("signal", True, False), ("congested_binomial", False, True),
+                                  ("signal", False, True), ("diverge", False, False)], ids=_id)
+def test_gradient_matches_central_differences(case):
+    """Random coordinates with a gradient worth checking, away from kinks: a
+    coordinate whose one-sided differences disagree sits on a clamp or a minimum,
+    where central differences average two slopes, and is passed over."""
+    name, cycle, dep_prob = case
+    model = MODELS[name]()
+    cm, eng, pol = _setup(model, cycle=cycle, dep_prob=dep_prob, seed=3)
+    obj = _objective(model, cm)
+    _on(eng, "fused")
+    v0, g = _value_grad(eng, pol, obj)
+    params = [p for p in pol.parameters() if p.requires_grad]
+    flat = [(p, i) for p in params for i in range(p.numel())]
+    scale = float(g.abs().max())
+    big = torch.nonzero(g.abs() > 1e-3 * scale).flatten()
+    order = big[torch.randperm(len(big), generator=torch.Generator().manual_seed(0))[:12]]
+    h, checked = 1e-5, 0
+    with torch.no_grad():
+        for j in order.tolist():
+            p, i = flat[j]
+            x = p.view(-1)
+            x0 = float(x[i])
+            x[i] = x0 + h
+            vp = float(ep_value(eng, pol, None, obj))
+            x[i] = x0 - h
+            vm = float(ep_value(eng, pol, None, obj))
+            x[i] = x0
+            if abs((vp - v0) - (v0 - vm)) / h > 2e-6 * scale:
+                continue  # a kink within h
+            fd = (vp - vm) / (2 * h)
+            print(f"\n{_id(case)} [{j}]: adjoint {float(g[j]):.8e}, central differences {fd:.8e}")
+            assert abs(fd - float(g[j])) <= 1e-6 * scale
+            checked += 1
+            if checked == 4:
+                break
+    assert checked >= 3
+
+
+@pytest.mark.parametrize("case", [("parallel", False, False), ("signal", True, False), ("congested_binomial", False, False),
+                                  ("commute", False, False), ("acc_merge", False, False)], ids=_id)
+def test_float32_agrees(case):
+    name, cycle, dep_prob = case
+    model = MODELS[name]()
+    _, tr, tf = _forward_both(model, dtype=torch.float32, cycle=cycle, dep_prob=dep_prob)
+    assert tf.mean.dtype == torch.float32
+    err = _forward_errors(tr, tf)
+    err.pop("alphas")  # tail probabilities: float32 rounding of numbers far below the means' precision
+    print(f"\n{_id(case)} float32: " + ", ".join(f"{k} {v:.1e}" for k, v in err.items()))
+    assert all(v <= 1e-5 for v in err.values()), err
+
+
+def test_engine_option_from_env():
+    assert EngineOptions.from_env({"DEDP_ENGINE": "fused"}).engine == "fused"
+    assert EngineOptions.from_env({}).engine == EngineOptions().engine
+    from dedp_sumo.errors import ConfigError
+
+    with pytest.raises(ConfigError):
+        EngineOptions.from_env({"DEDP_ENGINE": "numba"})
