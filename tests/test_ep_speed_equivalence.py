@@ -9,12 +9,15 @@
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 import torch
 
 from dedp_sumo.inference.compiled import compile_model
 from dedp_sumo.inference.ep import Engine, ep_value, forward_messages, backward_messages
 from dedp_sumo.inference.kernel import acceptance, acceptance_tables
+from dedp_sumo.inference.options import EngineOptions
 from dedp_sumo.optim.policies import ControlMap, TablePolicy
 
 from dedp_sumo.model.build import RawMovement, build_model
@@ -28,7 +31,8 @@ F64 = torch.float64
 def _setup(model, dtype=F64):
     cm = compile_model(model, dtype=dtype)
     pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long)
-    eng = Engine(cm, pos, compile=False)
+    # the torch path: these tests compare its own implementations (the fused engine has tests/test_fused_engine.py)
+    eng = Engine(cm, pos, options=replace(EngineOptions.from_env(), compile=False, engine="torch"))
     cmap = ControlMap(model, cm, ("departures", "routes"), route_interval_s=100.0, departure_interval_s=5 * model.time.step_s)
     return cm, eng, TablePolicy(cmap)
 

@@ -234,9 +234,12 @@ def schedule(engine, policy):
 
 def fused_for(engine, policy, betas):
     """(FusedEngine, schedule) when this pass can run fused: the engine option is
-    "fused", mean field (betas None), the CPU, numba imports, the supports are within
-    MAX_STATES and the policy's controls form a schedule; else None."""
+    "fused", mean field (betas None), the CPU, the prefix-form acceptance, numba
+    imports, the supports are within MAX_STATES and the policy's controls form a
+    schedule; else None."""
     if getattr(engine.options, "engine", "torch") != "fused" or betas is not None or engine.cm.device.type != "cpu":
+        return None
+    if engine.index.accept_impl != "prefix":  # the dense acceptance is the torch path's reference
         return None
     if kernels() is None:
         return None
