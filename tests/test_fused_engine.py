@@ -272,3 +272,28 @@ def test_engine_option_from_env():
 
     with pytest.raises(ConfigError):
         EngineOptions.from_env({"DEDP_ENGINE": "numba"})
+
+
+def test_optimize_engine_flag_runs_the_same_optimization(tmp_path, capsys):
+    """``optimize --engine fused`` learns what the torch path learns (float32 model:
+    the fused kernels sum in float64, so the values agree to float32 rounding), and
+    run.json records the engine."""
+    import json
+
+    from conftest import run_cli
+    from dedp_sumo.model.io import save_model
+
+    f = tmp_path / "parallel.json"
+    save_model(M.parallel_routes_model(n_agents=20, steps=30, step_s=15.0), f)
+    values = {}
+    for engine in ("torch", "fused"):
+        rc, _, err = run_cli(["optimize", f, "--controls", "routes", "--route-interval", "1e9", "--epochs", "5",
+                              "--engine", engine, "--no-fallback", "--no-progress", "-o", tmp_path / engine], capsys)
+        assert rc == 0, err
+        doc = json.loads((tmp_path / engine / "run.json").read_text())
+        assert doc["engine"]["engine"] == engine
+        values[engine] = doc["value"]
+    assert values["fused"] == pytest.approx(values["torch"], rel=1e-5)
+    with pytest.raises(SystemExit) as e:
+        run_cli(["optimize", f, "--engine", "numba", "-o", tmp_path / "x"], capsys)
+    assert e.value.code == 2 and "invalid choice" in capsys.readouterr().err

@@ -22,6 +22,7 @@ import numpy as np
 
 from dedp_sumo.errors import ConfigError, XMLFormatError
 from dedp_sumo.filenames import find_path
+from dedp_sumo.inference.options import ENGINES, EngineOptions
 from dedp_sumo.model.io import load_model
 from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, saved_config
 from dedp_sumo.optim.export import policy_doc, policy_tables
@@ -41,9 +42,11 @@ class OptimizeResult:
 
 def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume: bool = False, progress: bool = True,
              fallback_margin_s: float | None = MIN_GAIN_S_PER_AGENT,
-             notify: Callable[[str], None] | None = None, bundle_model: bool = False) -> OptimizeResult:
+             notify: Callable[[str], None] | None = None, bundle_model: bool = False,
+             engine: str | None = None) -> OptimizeResult:
     """``fallback_margin_s``: see :func:`write_outputs` (None keeps the learned controls
-    whatever the model predicts).  ``notify`` receives warnings about the model (its
+    whatever the model predicts).  ``engine``: ``torch`` or ``fused`` (None: the
+    environment's :class:`~dedp_sumo.inference.options.EngineOptions`).  ``notify`` receives warnings about the model (its
     time step too coarse for its links) before the run starts.  ``bundle_model``
     copies the model file into RUN_DIR (a resumed run that bundled keeps doing so)."""
     if resume:
@@ -66,7 +69,9 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
         config = replace(saved, epochs=config.epochs, max_epochs=config.max_epochs, device=config.device)
     elif rd.has_checkpoint():
         raise ConfigError(f"{run_dir}: holds a run already; pass --resume to continue it or choose another -o")
-    opt = EPOptimizer(model, config)  # checks the options before RUN_DIR exists: a bad one leaves nothing
+    options = EngineOptions.from_env()
+    options = replace(options, engine=engine) if engine is not None else options
+    opt = EPOptimizer(model, config, options)  # checks the options before RUN_DIR exists: a bad one leaves nothing
     run_dir.mkdir(parents=True, exist_ok=True)
     if resume:
         opt.load_state_dict(state)
@@ -290,6 +295,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-epochs", type=int, default=200)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--device", default="cpu", help="cpu or cuda")
+    p.add_argument("--engine", choices=ENGINES, default=None,
+                   help="torch (default; also the CUDA path): a torch graph per step; fused: a table policy's mean-field "
+                        "pass and its gradient in one numba call on the CPU (other passes stay on torch)")
     p.add_argument("--method", choices=("adam", "em"), default="adam", help="gradient ascent (adam) or over-relaxed EM step")
     p.add_argument("--lr", type=float, default=OptimizeConfig.lr, help="Adam step size (NN policies use 1%% of it)")
     p.add_argument("--inference", choices=("meanfield", "ep"), default="meanfield",
@@ -335,7 +343,7 @@ def _run(args) -> int:
         raise ConfigError(f"--fallback-margin {args.fallback_margin:g}: give a non-negative number of seconds")
     res = optimize(args.model, args.output, cfg, resume=args.resume, progress=not args.no_progress,
                    fallback_margin_s=None if args.no_fallback else args.fallback_margin,
-                   notify=lambda m: print(m, file=sys.stderr), bundle_model=args.bundle_model)
+                   notify=lambda m: print(m, file=sys.stderr), bundle_model=args.bundle_model, engine=args.engine)
     state = "interrupted; resume with --resume" if res.interrupted else "done"
     initial = " of the initial policy" if res.epochs == 0 else ""
     print(f"{res.run_dir}: {res.epochs} epochs, value{initial} {res.value:.3f} ({state}); wrote {', '.join(res.outputs)}")
