@@ -126,11 +126,19 @@ class FusedEngine:
         D = engine.n_dep
         P = int(cm.phase_signal.numel())
         f64 = lambda n: np.zeros(n)
+        has_g = bool(cm.ev_phase_e.numel())
+        sig = _np(cm.signal_event, np.bool_)
+        # the moment form: binomial facilities with a grid, sending into links unsignalised
+        loc_fast = (loc_fam == 1) & (loc_G > 0) & ~is_link
+        ev_fast = loc_fast[src] & (ev_nc > 0) & ~(sig & has_g)
+        loc_fast = np.zeros(M, np.bool_)
+        loc_fast[src[ev_fast]] = True
+        GM = Gmax
         self.static = K.Static(
-            M=M, E=E, P=P, D=D, NS=self.NS, SL=SL, has_g=bool(cm.ev_phase_e.numel()), planned=False,
+            M=M, E=E, P=P, D=D, NS=self.NS, SL=SL, has_g=has_g, planned=False,
             loc_off=loc_off, loc_S=loc_S, loc_K=_np(cm.K, np.int64), loc_fam=loc_fam, loc_G=loc_G, loc_goff=loc_goff,
             is_link=is_link, p_ff=_np(cm.p_ff), capc=_np(cm.cap_step.clamp(max=1e12)), linkrow=_np(ix.link_row, np.int64),
-            dep_of_loc=dep_of_loc, ev_src=src, ev_dst=dst, ev_sig=_np(cm.signal_event, np.bool_), ev_doff=ev_doff[:-1].copy(),
+            dep_of_loc=dep_of_loc, ev_src=src, ev_dst=dst, ev_sig=sig, ev_doff=ev_doff[:-1].copy(),
             ev_roff=ev_roff[:-1].copy(), ev_nc=ev_nc, ph_e=_np(cm.ev_phase_e, np.int64), ph_p=_np(cm.ev_phase_p, np.int64),
             link_loc=_np(ix.link_rows, np.int64), recv=_np(ix.receive_links).reshape(L, SL), link_cap=_np(ix.link_cap),
             link_stor=_np(ix.link_storage), dep_pos=_np(engine.dep_pos, np.int64), dep_ev=_np(engine.dep_events, np.int64),
@@ -138,6 +146,7 @@ class FusedEngine:
             grid_k=np.concatenate(grid_k) if grid_k else np.zeros(0, np.int64),
             **{f"grid_{x}": (np.concatenate([h[j] for h in hats]) if hats else np.zeros(0, int if j < 2 else float))
                for j, x in enumerate(("c0", "c1", "w0", "w1"))}, grid_soff=grid_soff,
+            ev_fast=ev_fast, loc_fast=loc_fast, GM=GM,
         )
         T1 = L * (SL + 1)
         self.work = K.Work(
@@ -146,6 +155,7 @@ class FusedEngine:
             surv=f64(Sb), dprob_raw=f64(D), present=f64(D),
             g_d=f64(ND), g_dem=f64(E), g_D=f64(M), g_F=f64(T1), g_T=f64(T1), g_rhof=f64(ND), g_leave=f64(self.NS),
             g_inm=f64(M), g_pdep=f64(M), g_gE=f64(E), g_flows=f64(E), g_surv=f64(Sb), g_nxt=f64(Sb), g_rho=f64(Gmax),
+            m1=f64(M * GM), racc=f64(M * GM), l1=f64(M * GM), aacc=f64(M * GM), bacc=f64(M), g_kd=f64(E), mean_src=f64(M),
         )
         a0 = np.zeros(self.NS)
         x0 = _np(cm.x0)

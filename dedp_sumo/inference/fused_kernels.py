@@ -48,6 +48,10 @@ Static = namedtuple("Static", [
     # binomial coefficients C(n, k) [Smax, Smax]; grids: the counts, and per own count
     # its two hat functions (grid points c0, c1 with weights w0, w1; from grid_soff)
     "binom", "grid_k", "grid_c0", "grid_c1", "grid_w0", "grid_w1", "grid_soff",
+    # the moment form (see flows_forward): events whose demand is linear in the own count
+    # and whose acceptance is a hat interpolation; locations that send such events; the
+    # grid's width GM (per-location moment rows)
+    "ev_fast", "loc_fast", "GM",
 ])
 
 Work = namedtuple("Work", [
@@ -56,6 +60,10 @@ Work = namedtuple("Work", [
     # adjoint
     "g_d", "g_dem", "g_D", "g_F", "g_T", "g_rhof", "g_leave", "g_inm", "g_pdep", "g_gE", "g_flows",
     "g_surv", "g_nxt", "g_rho",
+    # the moment form, per location and grid point [M * GM]: sum_k W[g, k] k a_k; sum over
+    # events of c rho_g; sum_k W[g, k] k g_leave_k; sum over events of g_flow c rho_g; per
+    # location [M] the demand's gradient; per event [E] its sum_k k g_d[k] (less the demand's)
+    "m1", "racc", "l1", "aacc", "bacc", "g_kd", "mean_src",
 ])
 
 
@@ -141,8 +149,23 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
         for e in range(E):
             w.gE[e] = min(w.gE_raw[e], 1.0)
     # demand given the own count, and the expected demand
+    GM = st.GM
+    for i in range(M):
+        if st.loc_fast[i]:
+            w.mean_src[i] = mean_t[i]
+            o, S, so, gb = st.loc_off[i], st.loc_S[i], st.grid_soff[i], i * GM
+            for g in range(GM):
+                w.m1[gb + g] = 0.0
+                w.racc[gb + g] = 0.0
+            for k in range(S):
+                v = k * a[o + k]
+                w.m1[gb + st.grid_c0[so + k]] += st.grid_w0[so + k] * v
+                w.m1[gb + st.grid_c1[so + k]] += st.grid_w1[so + k] * v
     for e in range(E):
         i = st.ev_src[e]
+        if st.ev_fast[e]:  # d_k = split pdep k: the demand is split pdep times the mean
+            w.dem[e] = split[e] * w.pdep[i] * mean_t[i]
+            continue
         o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
         capv = w.gE[e] * st.capc[i] if (st.has_g and st.ev_sig[e]) else 0.0
         s = 0.0
@@ -179,6 +202,29 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
         o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
         nc = st.ev_nc[e]
         s = 0.0
+        if st.ev_fast[e]:
+            # the moment form: rhof_k = sum_g W[g, k] rho_g and d_k = c k, so
+            # flows = c sum_g rho_g m1_g and leave_k += c k rhof_k (per location, below)
+            r = st.linkrow[j]
+            roff = st.ev_roff[e]
+            base = w.Dm[j] - w.dem[e]
+            goff, gb = st.loc_goff[i], i * GM
+            sp, pd = split[e], w.pdep[i]
+            cc = sp * pd
+            for c in range(nc):
+                x = base + sp * (st.grid_k[goff + c] * pd)
+                w.dv[roff + c] = x
+                if x > 0:
+                    xp = x if x > EPS else EPS
+                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp)
+                    rh = w.F[r * S1 + idx] + w.T[r * S1 + idx] / xp
+                else:
+                    rh = w.F[r * S1 + SL]
+                w.rho[roff + c] = rh
+                s += rh * w.m1[gb + c]
+                w.racc[gb + c] += cc * rh
+            flows[e] = cc * s
+            continue
         if nc > 0:
             r = st.linkrow[j]
             roff = st.ev_roff[e]
@@ -211,6 +257,12 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
                 w.leave[o + k] += acc
                 s += a[o + k] * acc
         flows[e] = s
+    for i in range(M):
+        if st.loc_fast[i]:
+            o, S, so, gb = st.loc_off[i], st.loc_S[i], st.grid_soff[i], i * GM
+            for k in range(S):
+                w.leave[o + k] += k * (w.racc[gb + st.grid_c0[so + k]] * st.grid_w0[so + k]
+                                       + w.racc[gb + st.grid_c1[so + k]] * st.grid_w1[so + k])
 
 
 @njit(cache=True, inline="always")
@@ -472,12 +524,53 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
     for e in range(E):
         w.g_dem[e] = 0.0
         w.g_gE[e] = 0.0
+    GM = st.GM
+    for i in range(M):
+        if st.loc_fast[i]:
+            o, S, so, gb = st.loc_off[i], st.loc_S[i], st.grid_soff[i], i * GM
+            for g in range(GM):
+                w.l1[gb + g] = 0.0
+                w.aacc[gb + g] = 0.0
+            w.bacc[i] = 0.0
+            for k in range(S):
+                v = k * w.g_leave[o + k]
+                w.l1[gb + st.grid_c0[so + k]] += st.grid_w0[so + k] * v
+                w.l1[gb + st.grid_c1[so + k]] += st.grid_w1[so + k] * v
     # flows[e] = sum_k q acc; leave[k] += acc; acc = d rhof (into links) or d
     for e in range(E):
         i, j = st.ev_src[e], st.ev_dst[e]
         o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
         gf = w.g_flows[e]
         nc = st.ev_nc[e]
+        if st.ev_fast[e]:
+            # g_rhof_k = c k (g_leave_k + gf a_k), so g_rho_g = c (l1_g + gf m1_g); the
+            # sender's gradient gf c k rhof_k gathers per location in aacc
+            r = st.linkrow[j]
+            roff = st.ev_roff[e]
+            goff, gb = st.loc_goff[i], i * GM
+            sp, pd = split[e], w.pdep[i]
+            cc = sp * pd
+            kd = 0.0
+            for c in range(nc):
+                rh = w.rho[roff + c]
+                lm = w.l1[gb + c] + gf * w.m1[gb + c]
+                kd += rh * lm
+                w.aacc[gb + c] += gf * cc * rh
+                gr = cc * lm
+                x = w.dv[roff + c]
+                if x > 0:
+                    xp = x if x > EPS else EPS
+                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp)
+                    w.g_F[r * S1 + idx] += gr
+                    w.g_T[r * S1 + idx] += gr / xp
+                    gx = -gr * w.T[r * S1 + idx] / (xp * xp) if x >= EPS else 0.0
+                    w.g_D[j] += gx
+                    w.g_dem[e] -= gx
+                    kd += st.grid_k[goff + c] * gx
+                else:
+                    w.g_F[r * S1 + SL] += gr
+            w.g_kd[e] = kd
+            continue
         for k in range(S):
             gacc = w.g_leave[o + k] + gf * a[o + k]
             if nc > 0:
@@ -538,12 +631,27 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
     for e in range(E):
         gdm = w.g_dem[e] + w.g_D[st.ev_dst[e]]
         i = st.ev_src[e]
+        if st.ev_fast[e]:  # sum_k k g_d[k], then d_k = split pdep k
+            kd = w.g_kd[e] + gdm * w.mean_src[i]
+            g_split[e] += kd * w.pdep[i]
+            w.g_pdep[i] += kd * split[e]
+            w.bacc[i] += gdm * split[e] * w.pdep[i]
+            continue
         o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
         for k in range(S):
             w.g_d[doff + k] += gdm * a[o + k]
             g_a[o + k] += gdm * w.d[doff + k]
     # d = min(split sigma, g cap) (signalised) or split sigma
+    for i in range(M):
+        if st.loc_fast[i]:
+            o, S, so, gb = st.loc_off[i], st.loc_S[i], st.grid_soff[i], i * GM
+            bb = w.bacc[i]
+            for k in range(S):
+                g_a[o + k] += k * (w.aacc[gb + st.grid_c0[so + k]] * st.grid_w0[so + k]
+                                   + w.aacc[gb + st.grid_c1[so + k]] * st.grid_w1[so + k] + bb)
     for e in range(E):
+        if st.ev_fast[e]:
+            continue
         i = st.ev_src[e]
         S, doff = st.loc_S[i], st.ev_doff[e]
         sig_ev = st.has_g and st.ev_sig[e]
