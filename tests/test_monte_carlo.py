@@ -134,10 +134,18 @@ def test_step_is_seeded_and_reusable():
     assert torch.all(outs[0].sum(1) == 30)
 
 
+#: individuals x runs: a rare entry (exact mean ~1e-4) seen in 2 of 400 runs instead
+#: of the 0.1 expected is a z of 5 though nothing is wrong (the normal approximation
+#: fails at a handful of occurrences); RARE / runs allows three such occurrences
+RARE = 3.0
+
+
 def _z_exact(ex, mc):
-    """|MC - exact| / exact SE (the exact variance: no estimated-SE problem at sd = 0)."""
+    """|MC - exact| / exact SE (the exact variance: no estimated-SE problem at sd = 0),
+    less the rare-occurrence allowance ``RARE / runs``."""
     se = (ex.var.detach().clamp(min=0) / mc.runs).sqrt()
-    return (mc.mean - ex.mean.detach()).abs() / se.clamp(min=1e-12), se
+    d = ((mc.mean - ex.mean.detach()).abs() - RARE / mc.runs).clamp(min=0.0)
+    return d / se.clamp(min=1e-12), se
 
 
 @pytest.mark.parametrize("case", ["overflow-open", "overflow-table", "diverge-table"])

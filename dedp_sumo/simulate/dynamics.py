@@ -212,14 +212,27 @@ def move_counts(cm: CompiledModel, n: torch.Tensor):
 
 
 def transition_log_prob(cm: CompiledModel, dep_of_loc: torch.Tensor, x: torch.Tensor, ctrl: StepControls,
-                        proposed: torch.Tensor) -> torch.Tensor:
+                        proposed: torch.Tensor, impl: str | None = None) -> torch.Tensor:
     """log P(proposed event counts | x, controls) [B], differentiable in the controls.
 
     ``proposed`` are the multinomial draws of step 4 *before* the bound-K resolution
     of step 5 (whose probabilities do not depend on the controls), i.e. the
     ``proposed`` field of :meth:`dedp_sumo.simulate.sampler.Sampler.step`.  This is the
     score-function (REINFORCE) log-likelihood.
+
+    ``impl``: "torch" (this expression, any device), "fused" (numba, CPU: one call
+    forward and a hand-written reverse sweep, :mod:`dedp_sumo.simulate.fast_log_prob`;
+    gradients in the controls only) or None: fused on the CPU when numba imports and
+    neither ``x`` nor ``proposed`` needs a gradient.
     """
+    from dedp_sumo.simulate.fast_model import resolve_impl
+
+    if impl is None and (x.requires_grad or proposed.requires_grad):
+        impl = "torch"
+    if resolve_impl(impl, x.device, "transition_log_prob") == "fused":
+        from dedp_sumo.simulate.fast_log_prob import transition_log_prob_fused
+
+        return transition_log_prob_fused(cm, dep_of_loc, x, ctrl, proposed)
     r = event_rates(cm, dep_of_loc, x, ctrl)
     x = x.to(r.q.dtype)
     n = proposed.to(r.q.dtype)

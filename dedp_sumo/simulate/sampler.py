@@ -31,7 +31,9 @@ import torch
 from dedp_sumo.inference.compiled import CompiledModel
 from dedp_sumo.inference.ep import Engine, Objective, begin_pass
 from dedp_sumo.inference.kernel import StepControls, backlog_fraction
-from dedp_sumo.simulate.dynamics import event_rates, move_counts, open_loop_of, stack_controls
+from dedp_sumo.simulate import fast_kernels
+from dedp_sumo.simulate.dynamics import batch_controls, event_rates, move_counts, open_loop_of, stack_controls
+from dedp_sumo.simulate.fast_model import flat_model, resolve_impl
 
 
 @dataclass
@@ -70,9 +72,12 @@ class SampleResult:
 class Sampler:
     """One batched step of the exact dynamics (see the module doc)."""
 
-    def __init__(self, cm: CompiledModel, engine: Engine, generator: torch.Generator | None = None):
+    def __init__(self, cm: CompiledModel, engine: Engine, generator: torch.Generator | None = None, impl: str | None = None):
+        """``impl``: "torch" (the reference, any device), "fused" (numba, CPU) or None:
+        fused on the CPU when numba imports (:mod:`dedp_sumo.simulate.fast_kernels`)."""
         self.cm, self.engine = cm, engine
         self.gen = generator
+        self.impl = resolve_impl(impl, cm.device, "Sampler")
         self.K = cm.K.to(cm.dtype)
         # events grouped by their rank among their source's events: within one group
         # every source appears once, so a group is one batched binomial draw
@@ -81,15 +86,28 @@ class Sampler:
         for v, s in enumerate(src):
             rank.append(seen.get(s, 0))
             seen[s] = rank[-1] + 1
-        self.groups = [torch.as_tensor([v for v in range(cm.E) if rank[v] == r], dtype=torch.long, device=cm.device)
-                       for r in range(max(rank, default=-1) + 1)]
-        self.in_ev = [[v for v in range(cm.E) if int(cm.dst[v]) == j] for j in range(cm.M)]
+        rank_t = torch.as_tensor(rank, dtype=torch.long)
+        self.groups = [torch.nonzero(rank_t == r).flatten().to(cm.device) for r in range(max(rank, default=-1) + 1)]
         self.src_l, self.dst_l, self.K_l = src, cm.dst.tolist(), cm.K.tolist()
         self._src_np, self._dst_np = np.asarray(self.src_l, dtype=np.int64), np.asarray(self.dst_l, dtype=np.int64)
         self._K_np = np.asarray(self.K_l, dtype=np.int64)
-        self._in_ev_np = [np.asarray(ev, dtype=np.int64) for ev in self.in_ev]
+        # events into each location, ascending (one sort: a scan per location is M x E)
+        order = np.argsort(self._dst_np, kind="stable")
+        bounds = np.searchsorted(self._dst_np[order], np.arange(cm.M + 1))
+        self._in_ev_np = [order[bounds[j]:bounds[j + 1]] for j in range(cm.M)]
+        self.in_ev = [ev.tolist() for ev in self._in_ev_np]
         #: run-steps that needed the bound-K resolution so far
         self.resolved = 0
+        if self.impl == "fused":
+            self._flat = flat_model(cm, engine.dep_of_loc)
+            self._dep_ev = engine.dep_events.cpu().numpy().astype(np.int64)
+            self._dep_ctrl = engine.dep_events_ctrl.cpu().numpy().astype(np.int64)
+            self._pop = int(cm.x0.round().sum())
+
+    def next_seed(self) -> int:
+        """A seed for numba's generator, drawn from this sampler's torch generator."""
+        dev = self.gen.device if self.gen is not None else "cpu"
+        return int(torch.randint(0, 2**32 - 1, (1,), generator=self.gen, device=dev))
 
     def initial(self, runs: int):
         x = self.cm.x0.round().to(self.cm.dtype)[None, :].repeat(runs, 1)
@@ -101,6 +119,8 @@ class Sampler:
         """Draw one step for every run: ``x`` [R, M], ``departed`` [R, n_dep]; ``controls``
         shared ([n]) or per run ([R, n]).  ``t`` is the step index (for the record)."""
         cm = self.cm
+        if self.impl == "fused":
+            return self._step_fused(x, departed, t, controls)
         r = event_rates(cm, self.engine.dep_of_loc, x, self.engine.timed(controls, t))
         q = r.q.to(x.dtype)
         R = x.shape[0]
@@ -128,6 +148,16 @@ class Sampler:
             new = x - leave + arrive
         dep = torch.zeros_like(departed).index_add(1, self.engine.dep_events_ctrl, n[:, self.engine.dep_events])
         return StepOutcome(x=new, departed=departed + dep, events=n, proposed=proposed)
+
+    def _step_fused(self, x: torch.Tensor, departed: torch.Tensor, t: int, controls: StepControls) -> StepOutcome:
+        c = batch_controls(self.engine.timed(controls, t))
+        f64 = lambda v: np.ascontiguousarray(v.detach().to(torch.float64).numpy())
+        new, dep, n, prop, res = fast_kernels.step_runs(
+            self._flat, self._dep_ev, self._dep_ctrl, f64(x), f64(departed), f64(c.dep_prob), f64(c.split), f64(c.green),
+            self.next_seed(), self._pop)
+        self.resolved += int(res)
+        back = lambda a: torch.from_numpy(a).to(x.dtype)
+        return StepOutcome(x=back(new), departed=back(dep), events=back(n), proposed=back(prop))
 
     def _resolve(self, x: torch.Tensor, n: torch.Tensor) -> torch.Tensor:
         """Step 5 for one run: send back arrivals uniformly at random until no location
@@ -190,10 +220,61 @@ def _controls_for(policy, ol, t, x, departed, batched: bool) -> StepControls:
     return stack_controls([policy(t, x[i], departed[i]) for i in range(x.shape[0])])
 
 
+def _table_of(policy):
+    """The TablePolicy behind ``policy`` when its controls are its tables and the release
+    rule (so a whole pass is one compiled call), else None."""
+    from dedp_sumo.optim.policies import TablePolicy
+
+    inner = policy.policy if isinstance(policy, BatchedTablePolicy) else policy
+    if isinstance(inner, TablePolicy) and type(inner).forward is TablePolicy.forward:
+        return inner
+    return None
+
+
+def _pass_tables(engine: Engine, policy, ol, H: int):
+    """Per-step shared controls for :func:`fast_kernels.pass_runs`: (dep [H, n_dep] or
+    empty, planned [H, n_dep] or empty, split [H, E], green [H, P]) as float64 numpy, or
+    None when the controls depend on the state (a closed-loop policy: per step)."""
+    table = _table_of(policy) if ol is None else None
+    if ol is None and table is None:
+        return None
+    rows = []
+    for t in range(H):
+        c = engine.timed(ol(t) if ol is not None else table.step_controls(t), t)
+        fields = (c.dep_prob, c.planned, c.split, c.green)
+        if any(v is not None and v.dim() != 1 for v in fields) or (c.dep_prob is None and c.planned is None):
+            return None
+        rows.append(c)
+    f64 = lambda vs: np.ascontiguousarray(torch.stack(vs).detach().cpu().to(torch.float64).numpy())
+    scheduled = rows[0].dep_prob is None if rows else False
+    empty = np.zeros((0, engine.n_dep))
+    dep = empty if scheduled else f64([c.dep_prob for c in rows])
+    planned = f64([c.planned for c in rows]) if scheduled else empty
+    return dep, planned, f64([c.split for c in rows]), f64([c.green for c in rows])
+
+
+def _sample_pass(sampler: Sampler, tables, runs: int, wt: torch.Tensor, reward_w: torch.Tensor, keep: bool) -> SampleResult:
+    cm, eng = sampler.cm, sampler.engine
+    dep, planned, split, green = tables
+    x0 = cm.x0.round().to(torch.float64).cpu().numpy()
+    S1, S2, total, departed, ev_sum, kept, resolved = fast_kernels.pass_runs(
+        sampler._flat, sampler._dep_ev, sampler._dep_ctrl, x0, runs, dep, planned,
+        eng.dep_pos.cpu().numpy().astype(np.int64), split, green, np.ascontiguousarray(reward_w.cpu().numpy()),
+        np.ascontiguousarray(wt.cpu().numpy()), keep, sampler.next_seed(), sampler._pop)
+    sampler.resolved += int(resolved)
+    S1, S2 = torch.from_numpy(S1), torch.from_numpy(S2)
+    mean = S1 / runs
+    var = ((S2 - runs * mean * mean) / max(runs - 1, 1)).clamp(min=0.0)
+    H = cm.H
+    return SampleResult(mean=mean, std=var.sqrt(), reward=torch.from_numpy(total), departed=torch.from_numpy(departed).to(cm.dtype),
+                        runs=runs, counts=torch.from_numpy(kept).to(cm.dtype) if keep else None,
+                        events=torch.from_numpy(ev_sum) / runs if H else None, resolved=sampler.resolved)
+
+
 @torch.no_grad()
 def sample_trajectories(cm: CompiledModel, engine: Engine, policy, runs: int, seed: int = 0, device=None,
                         objective: Objective | None = None, *, keep: bool = False, open_loop: bool | None = None,
-                        batched_policy: bool = False) -> SampleResult:
+                        batched_policy: bool = False, impl: str | None = None) -> SampleResult:
     """Sample ``runs`` trajectories of the exact dynamics under ``policy``.
 
     ``policy``: a policy ``(t, x_flat, departed) -> StepControls`` (closed loop, called
@@ -204,6 +285,11 @@ def sample_trajectories(cm: CompiledModel, engine: Engine, policy, runs: int, se
     ([runs, H+1, M]); otherwise only the mean and standard deviation are accumulated.
     The per-run reward is ``sum_t w_t sum_m reward[m, t] x_m,t`` with the objective's
     weights (the same quantity as ``ep_value``).
+
+    ``impl`` chooses the sampler (see :class:`Sampler`).  On the fused sampler an
+    open-loop policy or a table policy (:class:`BatchedTablePolicy`, or a TablePolicy
+    itself) runs the whole pass in one compiled call; any other policy is called per
+    step and the step is compiled.
     """
     dev = torch.device(device) if device is not None else cm.device
     if dev != cm.device:
@@ -216,7 +302,11 @@ def sample_trajectories(cm: CompiledModel, engine: Engine, policy, runs: int, se
     ol = open_loop_of(policy, open_loop)
     batched_policy = batched_policy or bool(getattr(policy, "batched", False))
     begin_pass(policy)
-    sampler = Sampler(cm, engine, gen)
+    sampler = Sampler(cm, engine, gen, impl=impl)
+    if sampler.impl == "fused":
+        tables = _pass_tables(engine, policy, ol, cm.H)
+        if tables is not None:
+            return _sample_pass(sampler, tables, runs, wt, reward_w, keep)
     x, departed = sampler.initial(runs)
     xs = x.to(torch.float64)
     s1 = [xs.sum(0)]

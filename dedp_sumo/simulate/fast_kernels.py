@@ -1,0 +1,461 @@
+"""The fused (numba) kernels of the simulator, in one module: the event rates of one
+state (:func:`rates_row`, shared), the sampler's steps and passes (:func:`step_runs`,
+:func:`pass_runs`) and the transition log-likelihood with its reverse sweep
+(:func:`log_prob_rows`, :func:`log_prob_grad_rows`).
+
+One module because numba's on-disk cache (``cache=True``) checks only the source
+file of the function it loads: a kernel cached in one file would keep an old copy of
+a helper changed in another.
+
+Rates.  :func:`rates_row` computes steps 1-4 of :mod:`dedp_sumo.simulate.dynamics`
+for one state in float64, following ``event_rates`` operation for operation (the
+same clamps, the same ``where`` branches, sums in event order), so the two agree to
+rounding; it keeps every intermediate that the reverse sweep needs.  The model comes
+as the tuple of :func:`dedp_sumo.simulate.fast_model.flat_model`.
+
+Sampling.  The draws are those of :class:`dedp_sumo.simulate.sampler.Sampler` in
+law, not draw for draw: per run and source, the leavers per event are the same
+multinomial (drawn as the number of leavers, then a chain of conditional binomials
+over the source's events), and the bound-K resolution sends back a uniformly chosen
+subset of the arrivals of the lowest overflowing location, round by round, as
+:meth:`Sampler._resolve` does.  The random numbers come from numba's own generator
+(NumPy's legacy Mersenne Twister behind ``np.random.binomial`` and
+``np.random.randint`` in compiled code), seeded at every call with the ``seed``
+argument, which the sampler draws from its ``torch.Generator``: a seeded generator
+gives the same draws every time, and reseeding it reproduces them.
+
+Log-likelihood.  The reverse sweep recomputes a row's rates (cheaper than keeping
+``[B, E]`` intermediates of a policy-gradient chunk) and follows torch's derivative
+conventions at the kinks, so the gradient equals autograd's through the torch
+expression: a ``clamp`` passes the gradient on its closed interval,
+``minimum``/``maximum`` split it in halves at a tie, ``where`` sends it to the chosen
+branch only.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from dedp_sumo.simulate.fast_model import njit
+
+
+# --------------------------------------------------------------------------- rates
+@njit(cache=True)
+def rates_row(A, x, dep, split, green, W):
+    """Steps 1-4 for one state ``x`` [M] under controls ``dep`` [n_dep], ``split`` [E],
+    ``green`` [P] into the work arrays ``W`` (:func:`rates_workspace`, float64)."""
+    src, dst, is_link, p_ff, cap, sto, dep_of_loc, sig_ev, sig_ph, is_signal = A[0], A[1], A[2], A[3], A[4], A[5], A[6], A[7], A[8], A[9]
+    sigma, gsum, d0, d, D, Rr, ratio, rho, F, out, q, pi = W
+    M, E, n_dep = x.shape[0], src.shape[0], dep.shape[0]
+    for m in range(M):
+        xm = float(x[m])
+        if is_link[m]:
+            sigma[m] = min(xm * p_ff[m], cap[m])
+        else:
+            k = dep_of_loc[m]
+            p = 0.0
+            if k < n_dep:
+                p = min(max(float(dep[k]), 0.0), 1.0)
+            sigma[m] = xm * p
+    for v in range(E):
+        d0[v] = float(split[v]) * sigma[src[v]]
+        gsum[v] = 0.0
+    for k in range(sig_ev.shape[0]):
+        gsum[sig_ev[k]] += float(green[sig_ph[k]])
+    for j in range(M):
+        D[j] = 0.0
+    for v in range(E):
+        dv = d0[v]
+        if is_signal[v]:
+            dv = min(dv, min(gsum[v], 1.0) * cap[src[v]])
+        d[v] = dv
+        D[dst[v]] += dv
+    for j in range(M):
+        xj = float(x[j])
+        Rr[j] = max(min(cap[j], sto[j] - xj), 0.0)
+        if D[j] > 0:
+            ratio[j] = Rr[j] / max(max(D[j], Rr[j]), 1e-30)
+        else:
+            ratio[j] = 1.0
+        rho[j] = ratio[j] if is_link[j] else 1.0
+        out[j] = 0.0
+    for v in range(E):
+        F[v] = d[v] * rho[dst[v]]
+        out[src[v]] += F[v]
+    for v in range(E):
+        s = src[v]
+        den = max(float(x[s]), out[s])
+        q[v] = F[v] / max(den, 1e-30) if den > 0 else 0.0
+    for m in range(M):
+        xm = float(x[m])
+        pi[m] = min(out[m] / max(xm, 1e-30), 1.0) if xm > 0 else 0.0
+
+
+@njit(cache=True)
+def rates_workspace(M, E):
+    """The work arrays of :func:`rates_row`: (sigma, gsum, d0, d, D, Rr, ratio, rho, F, out, q, pi)."""
+    return (np.zeros(M), np.zeros(E), np.zeros(E), np.zeros(E), np.zeros(M), np.zeros(M), np.zeros(M), np.zeros(M),
+            np.zeros(E), np.zeros(M), np.zeros(E), np.zeros(M))
+
+
+# --------------------------------------------------------------------------- sampling
+@njit(cache=True)
+def _seed(seed):
+    np.random.seed(seed)
+
+
+@njit(cache=True)
+def _resolve_row(A, x, n, new, labels):
+    """Step 5 for one run, in place: ``n`` [E] realised events (int64), ``new`` [M] the
+    counts after them (int64), ``labels`` a buffer of at least the population.
+    Returns whether anything was sent back.
+
+    ``lo`` is a lower bound of the overflowing locations: a round only lowers the
+    resolved location and raises sources, so the next lowest one is found by a scan
+    from ``min(j, raised sources)`` instead of from 0."""
+    src, K, in_ptr, in_ev = A[0], A[10], A[11], A[12]
+    M = new.shape[0]
+    lo = 0
+    sent = False
+    while True:
+        j = lo
+        while j < M and new[j] <= K[j]:
+            j += 1
+        if j == M:
+            return sent
+        sent = True
+        e = new[j] - K[j]
+        L = 0
+        for p in range(in_ptr[j], in_ptr[j + 1]):
+            v = in_ev[p]
+            for _ in range(n[v]):
+                labels[L] = v
+                L += 1
+        lo = j
+        # partial Fisher-Yates: the first e labels are a uniform e-subset
+        for k in range(e):
+            r = k + np.random.randint(0, L - k)
+            v = labels[r]
+            labels[r] = labels[k]
+            labels[k] = v
+            n[v] -= 1
+            new[j] -= 1
+            s = src[v]
+            new[s] += 1
+            if new[s] > K[s] and s < lo:
+                lo = s
+
+
+@njit(cache=True)
+def _step_row(A, dep_ev, dep_ctrl, x, dep, split, green, W, n, prop, new, departed, mass, labels):
+    """One step of one run: ``x`` [M] counts, ``departed`` [n_dep] (updated in place);
+    writes ``prop`` (the binomial chain's draws), ``n`` (after step 5) and ``new``.
+    Returns whether the bound-K resolution ran."""
+    src, dst = A[0], A[1]
+    M, E = x.shape[0], src.shape[0]
+    rates_row(A, x, dep, split, green, W)
+    q = W[10]
+    out_ptr, out_ev = A[13], A[14]
+    # the multinomial per source (stay, or take one of its events) in two stages: the
+    # leavers ~ Bin(x, sum q), then a chain of binomials over the events in event
+    # order, event v taking Bin(leavers left, q_v / sum of q over v and later events).
+    # Same law as the reference's chain over all events, and one draw per source
+    # whose people all stay instead of one per event.
+    for v in range(E):
+        n[v] = 0
+    for m in range(M):
+        xm = np.int64(x[m])
+        a, b = out_ptr[m], out_ptr[m + 1]
+        if xm <= 0 or a == b:
+            continue
+        Q = 0.0
+        for p in range(b - 1, a - 1, -1):  # suffix sums: the last positive q has ratio 1
+            Q += q[out_ev[p]]
+            mass[out_ev[p]] = Q
+        if Q <= 0.0:
+            continue
+        left = np.random.binomial(xm, min(Q, 1.0))
+        for p in range(a, b):
+            if left == 0:
+                break
+            v = out_ev[p]
+            if q[v] <= 0.0:
+                continue
+            k = np.random.binomial(left, min(q[v] / mass[v], 1.0))
+            n[v] = k
+            left -= k
+    for v in range(E):
+        prop[v] = n[v]
+    for m in range(M):
+        new[m] = np.int64(x[m])
+    for v in range(E):
+        new[src[v]] -= n[v]
+        new[dst[v]] += n[v]
+    resolved = _resolve_row(A, x, n, new, labels)
+    for i in range(dep_ev.shape[0]):
+        departed[dep_ctrl[i]] += n[dep_ev[i]]
+    return resolved
+
+
+@njit(cache=True)
+def step_runs(A, dep_ev, dep_ctrl, x, departed, dep, split, green, seed, n_pop):
+    """One step for every run: ``x`` [R, M], ``departed`` [R, n_dep] (float64);
+    controls ``dep`` [Rc, n_dep], ``split`` [Rc, E], ``green`` [Rc, P] with Rc = 1
+    (shared) or R.  Returns (counts, departed, events, proposed, resolved runs)."""
+    R, M = x.shape
+    E = A[0].shape[0]
+    _seed(seed)
+    W = rates_workspace(M, E)
+    new_x = np.empty((R, M))
+    new_d = departed.copy()
+    events = np.empty((R, E))
+    proposed = np.empty((R, E))
+    n = np.empty(E, dtype=np.int64)
+    prop = np.empty(E, dtype=np.int64)
+    new = np.empty(M, dtype=np.int64)
+    mass = np.empty(E)
+    labels = np.empty(max(n_pop, 1), dtype=np.int64)
+    resolved = 0
+    for r in range(R):
+        c = r if dep.shape[0] > 1 else 0
+        cs = r if split.shape[0] > 1 else 0
+        cg = r if green.shape[0] > 1 else 0
+        resolved += _step_row(A, dep_ev, dep_ctrl, x[r], dep[c], split[cs], green[cg], W, n, prop, new, new_d[r],
+                              mass, labels)
+        for m in range(M):
+            new_x[r, m] = new[m]
+        for v in range(E):
+            events[r, v] = n[v]
+            proposed[r, v] = prop[v]
+    return new_x, new_d, events, proposed, resolved
+
+
+@njit(cache=True)
+def pass_runs(A, dep_ev, dep_ctrl, x0, R, dep_tab, planned, dep_pos, split_tab, green_tab, reward_w, wt, keep, seed,
+              n_pop):
+    """A whole pass of ``R`` runs from ``x0`` [M] over ``H = split_tab.shape[0]`` steps
+    with per-step shared controls: ``split_tab`` [H, E], ``green_tab`` [H, P] and
+    either ``dep_tab`` [H, n_dep] (``planned`` empty) or, by the schedule's release
+    rule per run, ``min(1, (planned[t] - departed) / present)`` with ``planned``
+    [H, n_dep] and ``dep_pos`` [n_dep] the departure facilities.
+
+    Returns (sum and sum of squares of the counts over runs [H+1, M], the per-run
+    weighted reward [R] ``sum_t wt[t] reward_w[:, t] . x_t``, cumulative departures
+    [R, n_dep], summed realised events [H, E], the counts [R, H+1, M] when ``keep``
+    (else [0, 0, 0]), resolved run-steps)."""
+    M = x0.shape[0]
+    E = A[0].shape[0]
+    H = split_tab.shape[0]
+    n_dep = dep_pos.shape[0]
+    scheduled = planned.shape[0] > 0
+    _seed(seed)
+    W = rates_workspace(M, E)
+    S1 = np.zeros((H + 1, M))
+    S2 = np.zeros((H + 1, M))
+    total = np.zeros(R)
+    departed = np.zeros((R, n_dep))
+    ev_sum = np.zeros((H, E))
+    kept = np.zeros((R if keep else 0, H + 1 if keep else 0, M if keep else 0))
+    n = np.empty(E, dtype=np.int64)
+    prop = np.empty(E, dtype=np.int64)
+    new = np.empty(M, dtype=np.int64)
+    mass = np.empty(E)
+    labels = np.empty(max(n_pop, 1), dtype=np.int64)
+    x = np.empty(M)
+    dep = np.empty(n_dep)
+    resolved = 0
+    for r in range(R):
+        for m in range(M):
+            x[m] = x0[m]
+        acc = 0.0
+        for m in range(M):
+            acc += reward_w[m, 0] * x[m]
+        total[r] = wt[0] * acc
+        for t in range(H + 1):
+            if t > 0:
+                if scheduled:
+                    for k in range(n_dep):
+                        present = x[dep_pos[k]]
+                        due = planned[t - 1, k] - departed[r, k]
+                        p = due / max(present, 1e-9) if present > 1e-9 else 0.0
+                        dep[k] = min(max(p, 0.0), 1.0)
+                else:
+                    for k in range(n_dep):
+                        dep[k] = dep_tab[t - 1, k]
+                resolved += _step_row(A, dep_ev, dep_ctrl, x, dep, split_tab[t - 1], green_tab[t - 1], W, n, prop, new,
+                                      departed[r], mass, labels)
+                acc = 0.0
+                for m in range(M):
+                    x[m] = new[m]
+                    acc += reward_w[m, t] * x[m]
+                total[r] += wt[t] * acc
+                for v in range(E):
+                    ev_sum[t - 1, v] += n[v]
+            for m in range(M):
+                S1[t, m] += x[m]
+                S2[t, m] += x[m] * x[m]
+                if keep:
+                    kept[r, t, m] = x[m]
+    return S1, S2, total, departed, ev_sum, kept, resolved
+
+
+# --------------------------------------------------------------------------- log-likelihood
+@njit(cache=True)
+def _tie(a, b):
+    """d min(a, b) / da as torch's minimum backward: 1, 1/2 at a tie, 0."""
+    if a < b:
+        return 1.0
+    if a == b:
+        return 0.5
+    return 0.0
+
+
+@njit(cache=True)
+def _log_factorial(v, table):
+    """lgamma(v + 1): from the table for the integer counts it holds (a lookup instead
+    of an lgamma per entry), else computed."""
+    if v >= 0.0 and v < table.shape[0] and v == math.floor(v):
+        return table[int(v)]
+    return math.lgamma(v + 1.0)
+
+
+@njit(cache=True)
+def _row_log_prob(A, x, n, W, leave, tiny, table):
+    src = A[0]
+    M, E = x.shape[0], src.shape[0]
+    q, pi = W[10], W[11]
+    for m in range(M):
+        leave[m] = 0.0
+    for v in range(E):
+        leave[src[v]] += n[v]
+    lp = 0.0
+    for m in range(M):
+        xm = float(x[m])
+        stay = xm - leave[m]
+        lp += _log_factorial(xm, table) - _log_factorial(stay, table)
+        if stay > 0:
+            lp += stay * math.log(max(1.0 - pi[m], tiny))
+    for v in range(E):
+        nv = float(n[v])
+        lp -= _log_factorial(nv, table)
+        if nv > 0:
+            lp += nv * math.log(max(q[v], tiny))
+    return lp
+
+
+@njit(cache=True)
+def log_prob_rows(A, x, dep, split, green, n, tiny, table):
+    """log P(n[b] | x[b], controls[b]) for every row: [B] (controls [B, ...] or [1, ...];
+    ``table``: :func:`log_factorials` up to the counts, or beyond)."""
+    B, M = x.shape
+    E = A[0].shape[0]
+    W = rates_workspace(M, E)
+    leave = np.empty(M)
+    lp = np.empty(B)
+    for b in range(B):
+        c, cs, cg = (b if dep.shape[0] > 1 else 0), (b if split.shape[0] > 1 else 0), (b if green.shape[0] > 1 else 0)
+        rates_row(A, x[b], dep[c], split[cs], green[cg], W)
+        lp[b] = _row_log_prob(A, x[b], n[b], W, leave, tiny, table)
+    return lp
+
+
+@njit(cache=True)
+def log_prob_grad_rows(A, x, dep, split, green, n, tiny, g):
+    """The gradient of ``sum_b g[b] log P(n[b] | x[b], controls[b])`` in the controls,
+    per row: (d dep [B, n_dep], d split [B, E], d green [B, P])."""
+    src, dst, is_link, p_ff, cap, sto, dep_of_loc, sig_ev, sig_ph, is_signal = A[0], A[1], A[2], A[3], A[4], A[5], A[6], A[7], A[8], A[9]
+    B, M = x.shape
+    E, n_dep, P = src.shape[0], dep.shape[1], green.shape[1]
+    W = rates_workspace(M, E)
+    sigma, gsum, d0, d, D, Rr, ratio, rho, F, out, q, pi = W
+    g_dep = np.zeros((B, n_dep))
+    g_split = np.zeros((B, E))
+    g_green = np.zeros((B, P))
+    leave = np.empty(M)
+    gF = np.empty(E)
+    gd = np.empty(E)
+    gout = np.empty(M)
+    grho = np.empty(M)
+    gD = np.empty(M)
+    gsig = np.empty(M)
+    for b in range(B):
+        c, cs, cg = (b if dep.shape[0] > 1 else 0), (b if split.shape[0] > 1 else 0), (b if green.shape[0] > 1 else 0)
+        xb, nb, gb = x[b], n[b], g[b]
+        rates_row(A, xb, dep[c], split[cs], green[cg], W)
+        for m in range(M):
+            leave[m] = 0.0
+            gout[m] = 0.0
+            grho[m] = 0.0
+            gsig[m] = 0.0
+        for v in range(E):
+            leave[src[v]] += nb[v]
+        # log-likelihood -> pi (the stays' term) -> out
+        for m in range(M):
+            xm = float(xb[m])
+            stay = xm - leave[m]
+            if stay > 0 and 1.0 - pi[m] >= tiny and xm > 0:
+                gpi = -gb * stay / (1.0 - pi[m])
+                xc = max(xm, 1e-30)
+                if out[m] / xc <= 1.0:
+                    gout[m] += gpi / xc
+        # -> q (the events' term) -> F and out through max(x, out)
+        for v in range(E):
+            gF[v] = 0.0
+            nv = float(nb[v])
+            s = src[v]
+            xs = float(xb[s])
+            den = max(xs, out[s])
+            if nv > 0 and q[v] >= tiny and den > 0:
+                gq = gb * nv / q[v]
+                dc = max(den, 1e-30)
+                gF[v] += gq / dc
+                if den >= 1e-30:
+                    # d max(x, out) / d out
+                    gout[s] += -gq * F[v] / (dc * dc) * _tie(xs, out[s])
+        # out = sum of F over the source's events
+        for v in range(E):
+            gF[v] += gout[src[v]]
+        # F = d rho[dst]
+        for v in range(E):
+            j = dst[v]
+            gd[v] = gF[v] * rho[j]
+            grho[j] += gF[v] * d[v]
+        # rho (links) = R / max(D, R) where D > 0 -> D
+        for j in range(M):
+            gD[j] = 0.0
+            if is_link[j] and D[j] > 0:
+                mx = max(D[j], Rr[j])
+                mc = max(mx, 1e-30)
+                if mx >= 1e-30:
+                    gD[j] = -grho[j] * Rr[j] / (mc * mc) * _tie(Rr[j], D[j])  # d max(D, R) / d D
+        for v in range(E):
+            gd[v] += gD[dst[v]]
+        # d = min(d0, min(g, 1) cap[src]) on signalised events -> d0, green
+        for v in range(E):
+            s = src[v]
+            gd0 = gd[v]
+            if is_signal[v]:
+                gc = min(gsum[v], 1.0) * cap[s]
+                w = _tie(d0[v], gc)
+                gd0 = gd[v] * w
+                if gsum[v] <= 1.0:
+                    gsum[v] = gd[v] * (1.0 - w) * cap[s]  # reused: now d loss / d gsum
+                else:
+                    gsum[v] = 0.0
+            # d0 = split sigma[src]
+            g_split[b, v] = gd0 * sigma[s]
+            gsig[s] += gd0 * float(split[cs, v])
+        for k in range(sig_ev.shape[0]):
+            v = sig_ev[k]
+            if is_signal[v]:
+                g_green[b, sig_ph[k]] += gsum[v]
+        # sigma = x p_dep at facilities -> dep_prob (clamped to [0, 1])
+        for m in range(M):
+            if not is_link[m]:
+                k = dep_of_loc[m]
+                if k < n_dep:
+                    p = float(dep[c, k])
+                    if p >= 0.0 and p <= 1.0:
+                        g_dep[b, k] += gsig[m] * float(xb[m])
+    return g_dep, g_split, g_green

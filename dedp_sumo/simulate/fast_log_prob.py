@@ -1,0 +1,59 @@
+""":func:`dedp_sumo.simulate.dynamics.transition_log_prob` compiled with numba: the
+log-likelihood of proposed event counts per row, and its gradient in the controls
+by a hand-written reverse sweep, as one ``torch.autograd.Function``.
+
+The kernels are :func:`~dedp_sumo.simulate.fast_kernels.log_prob_rows` and
+:func:`~dedp_sumo.simulate.fast_kernels.log_prob_grad_rows` (torch's derivative
+conventions at the kinks, see there).  Everything is computed in float64; results
+are cast to the controls' dtype.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+
+from dedp_sumo.simulate.fast_kernels import log_prob_grad_rows, log_prob_rows
+from dedp_sumo.simulate.fast_model import flat_model
+
+
+def log_factorials(n: int) -> np.ndarray:
+    """``lgamma(k + 1)`` for k = 0..n, the same values as ``math.lgamma``."""
+    return np.array([math.lgamma(k + 1.0) for k in range(n + 1)])
+
+
+class _LogProb(torch.autograd.Function):
+    """(dep [B, n_dep], split [B, E], green [B, P]) -> log P [B]; x and the proposals
+    are data (no gradient)."""
+
+    @staticmethod
+    def forward(ctx, dep, split, green, A, x, n, tiny):
+        f64 = lambda v: np.ascontiguousarray(v.detach().cpu().to(torch.float64).numpy())
+        arrays = (f64(dep), f64(split), f64(green))
+        ctx.data = (A, x, n, tiny, arrays)
+        ctx.dtypes = (dep.dtype, split.dtype, green.dtype)
+        table = log_factorials(int(x.max(initial=0.0)) + 1)
+        return torch.from_numpy(log_prob_rows(A, x, *arrays, n, tiny, table)).to(dep.dtype)
+
+    @staticmethod
+    def backward(ctx, grad):
+        A, x, n, tiny, arrays = ctx.data
+        g = np.ascontiguousarray(grad.detach().cpu().to(torch.float64).numpy())
+        grads = log_prob_grad_rows(A, x, *arrays, n, tiny, g)
+        out = [torch.from_numpy(gr).to(dt) if need else None for gr, dt, need in zip(grads, ctx.dtypes, ctx.needs_input_grad)]
+        return (*out, None, None, None, None)
+
+
+def transition_log_prob_fused(cm, dep_of_loc: torch.Tensor, x: torch.Tensor, ctrl, proposed: torch.Tensor) -> torch.Tensor:
+    """As :func:`dedp_sumo.simulate.dynamics.transition_log_prob` (CPU, numba)."""
+    from dedp_sumo.simulate.dynamics import batch_controls
+
+    c = batch_controls(ctrl)
+    B = x.shape[0]
+    dtype = c.split.dtype
+    rows = lambda v: v.expand(B, v.shape[1]) if v.shape[0] != B else v
+    to_np = lambda v: np.ascontiguousarray(v.detach().to(torch.float64).numpy())
+    tiny = float(torch.finfo(dtype).tiny)
+    return _LogProb.apply(rows(c.dep_prob.to(dtype)), rows(c.split), rows(c.green.to(dtype)), flat_model(cm, dep_of_loc),
+                          to_np(x), to_np(proposed), tiny)
