@@ -21,8 +21,9 @@ subset of the arrivals of the lowest overflowing location, round by round, as
 :meth:`Sampler._resolve` does.  The random numbers come from numba's own generator
 (NumPy's legacy Mersenne Twister behind ``np.random.binomial`` and
 ``np.random.randint`` in compiled code), seeded at every call with the ``seed``
-argument, which the sampler draws from its ``torch.Generator``: a seeded generator
-gives the same draws every time, and reseeding it reproduces them.
+argument, which the sampler draws from its ``torch.Generator`` (:func:`step_runs`
+seeds each run from it, so that a run's draws depend on its seed alone): a seeded generator gives the same draws every time, and reseeding it
+reproduces them.
 
 Log-likelihood.  The reverse sweep recomputes a row's rates (cheaper than keeping
 ``[B, E]`` intermediates of a policy-gradient chunk) and follows torch's derivative
@@ -37,7 +38,7 @@ import math
 
 import numpy as np
 
-from dedp_sumo.simulate.fast_model import njit
+from dedp_sumo.simulate.fast_model import njit, numba
 
 
 # --------------------------------------------------------------------------- rates
@@ -199,28 +200,37 @@ def _step_row(A, dep_ev, dep_ctrl, x, dep, split, green, W, n, prop, new, depart
 
 
 @njit(cache=True)
+def run_seed(seed, r):
+    """Run ``r``'s own seed from the call's: each run draws from its own stream, so
+    its draws do not depend on which thread runs it."""
+    return (seed + (r + 1) * 2654435761) % 4294967296
+
+
+@njit(cache=True)
 def step_runs(A, dep_ev, dep_ctrl, x, departed, dep, split, green, seed, n_pop):
     """One step for every run: ``x`` [R, M], ``departed`` [R, n_dep] (float64);
     controls ``dep`` [Rc, n_dep], ``split`` [Rc, E], ``green`` [Rc, P] with Rc = 1
-    (shared) or R.  Returns (counts, departed, events, proposed, resolved runs)."""
+    (shared) or R.  Returns (counts, departed, events, proposed, resolved runs).
+    Each run is seeded with :func:`run_seed`, so a run's draws do not depend on the
+    others (nor on threads, should the loop go parallel)."""
     R, M = x.shape
     E = A[0].shape[0]
-    _seed(seed)
-    W = rates_workspace(M, E)
     new_x = np.empty((R, M))
     new_d = departed.copy()
     events = np.empty((R, E))
     proposed = np.empty((R, E))
-    n = np.empty(E, dtype=np.int64)
-    prop = np.empty(E, dtype=np.int64)
-    new = np.empty(M, dtype=np.int64)
-    mass = np.empty(E)
-    labels = np.empty(max(n_pop, 1), dtype=np.int64)
     resolved = 0
     for r in range(R):
-        c = r if dep.shape[0] > 1 else 0
-        cs = r if split.shape[0] > 1 else 0
-        cg = r if green.shape[0] > 1 else 0
+        _seed(run_seed(seed, r))
+        W = rates_workspace(M, E)
+        n = np.empty(E, dtype=np.int64)
+        prop = np.empty(E, dtype=np.int64)
+        new = np.empty(M, dtype=np.int64)
+        mass = np.empty(E)
+        labels = np.empty(max(n_pop, 1), dtype=np.int64)
+        c = r if dep.shape[0] > 1 else np.int64(0)
+        cs = r if split.shape[0] > 1 else np.int64(0)
+        cg = r if green.shape[0] > 1 else np.int64(0)
         resolved += _step_row(A, dep_ev, dep_ctrl, x[r], dep[c], split[cs], green[cg], W, n, prop, new, new_d[r],
                               mass, labels)
         for m in range(M):
@@ -345,117 +355,135 @@ def _row_log_prob(A, x, n, W, leave, tiny, table):
 
 
 @njit(cache=True)
-def log_prob_rows(A, x, dep, split, green, n, tiny, table):
+def _blocks(B, threads):
+    """Row blocks: a block allocates its work arrays once.  The loops over blocks run
+    serially: numba's parallel threads spin between calls and slowed the torch work
+    around them on a shared two-core machine; blocks keep the loops ready for
+    ``prange``."""
+    nb = max(1, min(B, 8 * threads))
+    return nb, (B + nb - 1) // nb
+
+
+@njit(cache=True)
+def log_prob_rows(A, x, dep, split, green, n, tiny, table, threads):
     """log P(n[b] | x[b], controls[b]) for every row: [B] (controls [B, ...] or [1, ...];
-    ``table``: :func:`log_factorials` up to the counts, or beyond)."""
+    ``table``: lgamma(k + 1) for k up to the counts, or beyond).  Each row is computed
+    alone (blocks for ``threads``)."""
     B, M = x.shape
     E = A[0].shape[0]
-    W = rates_workspace(M, E)
-    leave = np.empty(M)
     lp = np.empty(B)
-    for b in range(B):
-        c, cs, cg = (b if dep.shape[0] > 1 else 0), (b if split.shape[0] > 1 else 0), (b if green.shape[0] > 1 else 0)
-        rates_row(A, x[b], dep[c], split[cs], green[cg], W)
-        lp[b] = _row_log_prob(A, x[b], n[b], W, leave, tiny, table)
+    nblk, size = _blocks(B, threads)
+    for blk in range(nblk):
+        W = rates_workspace(M, E)
+        leave = np.empty(M)
+        for b in range(blk * size, min(B, (blk + 1) * size)):
+            c, cs, cg = (b if dep.shape[0] > 1 else 0), (b if split.shape[0] > 1 else 0), (b if green.shape[0] > 1 else 0)
+            rates_row(A, x[b], dep[c], split[cs], green[cg], W)
+            lp[b] = _row_log_prob(A, x[b], n[b], W, leave, tiny, table)
     return lp
 
 
 @njit(cache=True)
-def log_prob_grad_rows(A, x, dep, split, green, n, tiny, g):
-    """The gradient of ``sum_b g[b] log P(n[b] | x[b], controls[b])`` in the controls,
-    per row: (d dep [B, n_dep], d split [B, E], d green [B, P])."""
+def _row_grad(A, xb, dep, split, green, nb, gb, tiny, W, leave, gF, gd, gout, grho, gD, gsig, g_dep, g_split, g_green):
+    """The reverse sweep of one row, into ``g_dep``, ``g_split``, ``g_green`` (zeroed)."""
     src, dst, is_link, p_ff, cap, sto, dep_of_loc, sig_ev, sig_ph, is_signal = A[0], A[1], A[2], A[3], A[4], A[5], A[6], A[7], A[8], A[9]
-    B, M = x.shape
-    E, n_dep, P = src.shape[0], dep.shape[1], green.shape[1]
-    W = rates_workspace(M, E)
+    M, E, n_dep = xb.shape[0], src.shape[0], dep.shape[0]
     sigma, gsum, d0, d, D, Rr, ratio, rho, F, out, q, pi = W
-    g_dep = np.zeros((B, n_dep))
-    g_split = np.zeros((B, E))
-    g_green = np.zeros((B, P))
-    leave = np.empty(M)
-    gF = np.empty(E)
-    gd = np.empty(E)
-    gout = np.empty(M)
-    grho = np.empty(M)
-    gD = np.empty(M)
-    gsig = np.empty(M)
-    for b in range(B):
-        c, cs, cg = (b if dep.shape[0] > 1 else 0), (b if split.shape[0] > 1 else 0), (b if green.shape[0] > 1 else 0)
-        xb, nb, gb = x[b], n[b], g[b]
-        rates_row(A, xb, dep[c], split[cs], green[cg], W)
-        for m in range(M):
-            leave[m] = 0.0
-            gout[m] = 0.0
-            grho[m] = 0.0
-            gsig[m] = 0.0
-        for v in range(E):
-            leave[src[v]] += nb[v]
-        # log-likelihood -> pi (the stays' term) -> out
-        for m in range(M):
-            xm = float(xb[m])
-            stay = xm - leave[m]
-            if stay > 0 and 1.0 - pi[m] >= tiny and xm > 0:
-                gpi = -gb * stay / (1.0 - pi[m])
-                xc = max(xm, 1e-30)
-                if out[m] / xc <= 1.0:
-                    gout[m] += gpi / xc
-        # -> q (the events' term) -> F and out through max(x, out)
-        for v in range(E):
-            gF[v] = 0.0
-            nv = float(nb[v])
-            s = src[v]
-            xs = float(xb[s])
-            den = max(xs, out[s])
-            if nv > 0 and q[v] >= tiny and den > 0:
-                gq = gb * nv / q[v]
-                dc = max(den, 1e-30)
-                gF[v] += gq / dc
-                if den >= 1e-30:
-                    # d max(x, out) / d out
-                    gout[s] += -gq * F[v] / (dc * dc) * _tie(xs, out[s])
-        # out = sum of F over the source's events
-        for v in range(E):
-            gF[v] += gout[src[v]]
-        # F = d rho[dst]
-        for v in range(E):
-            j = dst[v]
-            gd[v] = gF[v] * rho[j]
-            grho[j] += gF[v] * d[v]
-        # rho (links) = R / max(D, R) where D > 0 -> D
-        for j in range(M):
-            gD[j] = 0.0
-            if is_link[j] and D[j] > 0:
-                mx = max(D[j], Rr[j])
-                mc = max(mx, 1e-30)
-                if mx >= 1e-30:
-                    gD[j] = -grho[j] * Rr[j] / (mc * mc) * _tie(Rr[j], D[j])  # d max(D, R) / d D
-        for v in range(E):
-            gd[v] += gD[dst[v]]
-        # d = min(d0, min(g, 1) cap[src]) on signalised events -> d0, green
-        for v in range(E):
-            s = src[v]
-            gd0 = gd[v]
-            if is_signal[v]:
-                gc = min(gsum[v], 1.0) * cap[s]
-                w = _tie(d0[v], gc)
-                gd0 = gd[v] * w
-                if gsum[v] <= 1.0:
-                    gsum[v] = gd[v] * (1.0 - w) * cap[s]  # reused: now d loss / d gsum
-                else:
-                    gsum[v] = 0.0
-            # d0 = split sigma[src]
-            g_split[b, v] = gd0 * sigma[s]
-            gsig[s] += gd0 * float(split[cs, v])
-        for k in range(sig_ev.shape[0]):
-            v = sig_ev[k]
-            if is_signal[v]:
-                g_green[b, sig_ph[k]] += gsum[v]
-        # sigma = x p_dep at facilities -> dep_prob (clamped to [0, 1])
-        for m in range(M):
-            if not is_link[m]:
-                k = dep_of_loc[m]
-                if k < n_dep:
-                    p = float(dep[c, k])
-                    if p >= 0.0 and p <= 1.0:
-                        g_dep[b, k] += gsig[m] * float(xb[m])
+    rates_row(A, xb, dep, split, green, W)
+    for m in range(M):
+        leave[m] = 0.0
+        gout[m] = 0.0
+        grho[m] = 0.0
+        gsig[m] = 0.0
+    for v in range(E):
+        leave[src[v]] += nb[v]
+    # log-likelihood -> pi (the stays' term) -> out
+    for m in range(M):
+        xm = float(xb[m])
+        stay = xm - leave[m]
+        if stay > 0 and 1.0 - pi[m] >= tiny and xm > 0:
+            gpi = -gb * stay / (1.0 - pi[m])
+            xc = max(xm, 1e-30)
+            if out[m] / xc <= 1.0:
+                gout[m] += gpi / xc
+    # -> q (the events' term) -> F and out through max(x, out)
+    for v in range(E):
+        gF[v] = 0.0
+        nv = float(nb[v])
+        s = src[v]
+        xs = float(xb[s])
+        den = max(xs, out[s])
+        if nv > 0 and q[v] >= tiny and den > 0:
+            gq = gb * nv / q[v]
+            dc = max(den, 1e-30)
+            gF[v] += gq / dc
+            if den >= 1e-30:
+                # d max(x, out) / d out
+                gout[s] += -gq * F[v] / (dc * dc) * _tie(xs, out[s])
+    # out = sum of F over the source's events
+    for v in range(E):
+        gF[v] += gout[src[v]]
+    # F = d rho[dst]
+    for v in range(E):
+        j = dst[v]
+        gd[v] = gF[v] * rho[j]
+        grho[j] += gF[v] * d[v]
+    # rho (links) = R / max(D, R) where D > 0 -> D
+    for j in range(M):
+        gD[j] = 0.0
+        if is_link[j] and D[j] > 0:
+            mx = max(D[j], Rr[j])
+            mc = max(mx, 1e-30)
+            if mx >= 1e-30:
+                gD[j] = -grho[j] * Rr[j] / (mc * mc) * _tie(Rr[j], D[j])  # d max(D, R) / d D
+    for v in range(E):
+        gd[v] += gD[dst[v]]
+    # d = min(d0, min(g, 1) cap[src]) on signalised events -> d0, green
+    for v in range(E):
+        s = src[v]
+        gd0 = gd[v]
+        if is_signal[v]:
+            gc = min(gsum[v], 1.0) * cap[s]
+            w = _tie(d0[v], gc)
+            gd0 = gd[v] * w
+            if gsum[v] <= 1.0:
+                gsum[v] = gd[v] * (1.0 - w) * cap[s]  # reused: now d loss / d gsum
+            else:
+                gsum[v] = 0.0
+        # d0 = split sigma[src]
+        g_split[v] = gd0 * sigma[s]
+        gsig[s] += gd0 * float(split[v])
+    for k in range(sig_ev.shape[0]):
+        v = sig_ev[k]
+        if is_signal[v]:
+            g_green[sig_ph[k]] += gsum[v]
+    # sigma = x p_dep at facilities -> dep_prob (clamped to [0, 1])
+    for m in range(M):
+        if not is_link[m]:
+            k = dep_of_loc[m]
+            if k < n_dep:
+                p = float(dep[k])
+                if p >= 0.0 and p <= 1.0:
+                    g_dep[k] += gsig[m] * float(xb[m])
+
+
+@njit(cache=True)
+def log_prob_grad_rows(A, x, dep, split, green, n, tiny, g, threads):
+    """The gradient of ``sum_b g[b] log P(n[b] | x[b], controls[b])`` in the controls,
+    per row: (d dep [B, n_dep], d split [B, E], d green [B, P]) in the controls' dtype.
+    Each row is computed alone (blocks for ``threads``)."""
+    B, M = x.shape
+    E, n_dep, P = A[0].shape[0], dep.shape[1], green.shape[1]
+    g_dep = np.zeros((B, n_dep), dep.dtype)
+    g_split = np.zeros((B, E), split.dtype)
+    g_green = np.zeros((B, P), green.dtype)
+    nblk, size = _blocks(B, threads)
+    for blk in range(nblk):
+        W = rates_workspace(M, E)
+        leave, gout, grho, gD, gsig = np.empty(M), np.empty(M), np.empty(M), np.empty(M), np.empty(M)
+        gF, gd = np.empty(E), np.empty(E)
+        for b in range(blk * size, min(B, (blk + 1) * size)):
+            c, cs, cg = (b if dep.shape[0] > 1 else 0), (b if split.shape[0] > 1 else 0), (b if green.shape[0] > 1 else 0)
+            _row_grad(A, x[b], dep[c], split[cs], green[cg], n[b], g[b], tiny, W, leave, gF, gd, gout, grho, gD, gsig,
+                      g_dep[b], g_split[b], g_green[b])
     return g_dep, g_split, g_green

@@ -15,7 +15,7 @@ import numpy as np
 import torch
 
 from dedp_sumo.simulate.fast_kernels import log_prob_grad_rows, log_prob_rows
-from dedp_sumo.simulate.fast_model import flat_model
+from dedp_sumo.simulate.fast_model import flat_model, numba
 
 
 def log_factorials(n: int) -> np.ndarray:
@@ -29,19 +29,19 @@ class _LogProb(torch.autograd.Function):
 
     @staticmethod
     def forward(ctx, dep, split, green, A, x, n, tiny):
-        f64 = lambda v: np.ascontiguousarray(v.detach().cpu().to(torch.float64).numpy())
-        arrays = (f64(dep), f64(split), f64(green))
+        # the controls' own dtype: no float64 copies of [B, E] chunks (the kernels
+        # compute in float64 per entry either way)
+        arrays = tuple(np.ascontiguousarray(v.detach().cpu().numpy()) for v in (dep, split, green))
         ctx.data = (A, x, n, tiny, arrays)
-        ctx.dtypes = (dep.dtype, split.dtype, green.dtype)
         table = log_factorials(int(x.max(initial=0.0)) + 1)
-        return torch.from_numpy(log_prob_rows(A, x, *arrays, n, tiny, table)).to(dep.dtype)
+        return torch.from_numpy(log_prob_rows(A, x, *arrays, n, tiny, table, numba.get_num_threads())).to(dep.dtype)
 
     @staticmethod
     def backward(ctx, grad):
         A, x, n, tiny, arrays = ctx.data
         g = np.ascontiguousarray(grad.detach().cpu().to(torch.float64).numpy())
-        grads = log_prob_grad_rows(A, x, *arrays, n, tiny, g)
-        out = [torch.from_numpy(gr).to(dt) if need else None for gr, dt, need in zip(grads, ctx.dtypes, ctx.needs_input_grad)]
+        grads = log_prob_grad_rows(A, x, *arrays, n, tiny, g, numba.get_num_threads())
+        out = [torch.from_numpy(gr) if need else None for gr, need in zip(grads, ctx.needs_input_grad)]
         return (*out, None, None, None, None)
 
 
@@ -53,7 +53,7 @@ def transition_log_prob_fused(cm, dep_of_loc: torch.Tensor, x: torch.Tensor, ctr
     B = x.shape[0]
     dtype = c.split.dtype
     rows = lambda v: v.expand(B, v.shape[1]) if v.shape[0] != B else v
-    to_np = lambda v: np.ascontiguousarray(v.detach().to(torch.float64).numpy())
+    to_np = lambda v: np.ascontiguousarray(v.detach().to(dtype).numpy())
     tiny = float(torch.finfo(dtype).tiny)
     return _LogProb.apply(rows(c.dep_prob.to(dtype)), rows(c.split), rows(c.green.to(dtype)), flat_model(cm, dep_of_loc),
                           to_np(x), to_np(proposed), tiny)

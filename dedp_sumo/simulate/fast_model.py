@@ -7,6 +7,7 @@ torch path is the fallback, with a one-line notice), the choice of implementatio
 from __future__ import annotations
 
 import logging
+import os
 
 import numpy as np
 import torch
@@ -46,9 +47,17 @@ def fused_possible(device: torch.device, what: str) -> bool:
     return True
 
 
+#: overrides the default (None) choice process-wide, e.g. to run a whole suite on torch
+IMPL_ENV = "DEDP_SUMO_SAMPLER"
+
+
 def resolve_impl(impl: str | None, device: torch.device, what: str) -> str:
-    """``impl`` ("torch", "fused" or None for the default: fused on the CPU when numba
-    imports) -> the implementation to run."""
+    """``impl`` ("torch", "fused" or None for the default: ``$DEDP_SUMO_SAMPLER`` if set,
+    else fused on the CPU when numba imports) -> the implementation to run."""
+    if impl is None:
+        impl = os.environ.get(IMPL_ENV) or None
+        if impl == "fused" and device.type != "cpu":
+            impl = "torch"
     if impl not in (None, "torch", "fused"):
         raise ValueError(f"{what}: impl {impl!r}; choose 'torch' or 'fused'")
     if impl == "torch":
