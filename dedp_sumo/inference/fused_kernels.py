@@ -281,6 +281,30 @@ def _inflows(st, w, flows):
 
 
 @njit(cache=True)
+def _survivors(a, leave, o, S, K, B, pw1, pw2, surv):
+    """A full-kernel location's survivors after thinning, ``a B``, into surv [S]; returns
+    the expected free slots they leave (forward pass and adjoint both need them)."""
+    for s in range(S):
+        surv[s] = 0.0
+    for k in range(S):
+        ak = a[o + k]
+        if ak == 0.0:
+            continue
+        p = leave[o + k] / (k if k > 1 else 1)
+        p = min(max(p, 0.0), 1.0)
+        q = 1.0 - p
+        _powers(pw1, p if p > EPS else EPS, k)
+        _powers(pw2, q if q > EPS else EPS, k)
+        for s in range(k + 1):
+            surv[s] += ak * B[k, s] * pw2[s] * pw1[k - s]
+    free = 0.0
+    for s in range(S):
+        f = K - s
+        free += (f if f > 0 else 0) * surv[s]
+    return free
+
+
+@njit(cache=True)
 def propagate_forward(st, w, a, flows, out, zs):
     """propagate: every location's projected kernel, normalised, into out [NS]; each
     location's mass before the normalisation into zs [M] (the adjoint needs it)."""
@@ -309,23 +333,7 @@ def propagate_forward(st, w, a, flows, out, zs):
             for k in range(nK + 1):
                 out[o + k] = B[K, k] * pw1[k] * pw2[K - k]
         else:
-            for s in range(S):
-                surv[s] = 0.0
-            for k in range(S):
-                ak = a[o + k]
-                if ak == 0.0:
-                    continue
-                p = w.leave[o + k] / (k if k > 1 else 1)
-                p = min(max(p, 0.0), 1.0)
-                q = 1.0 - p
-                _powers(pw1, p if p > EPS else EPS, k)
-                _powers(pw2, q if q > EPS else EPS, k)
-                for s in range(k + 1):
-                    surv[s] += ak * B[k, s] * pw2[s] * pw1[k - s]
-            free = 0.0
-            for s in range(S):
-                f = K - s
-                free += (f if f > 0 else 0) * surv[s]
+            free = _survivors(a, w.leave, o, S, K, B, pw1, pw2, surv)
             pin = _pin(free, inflow)
             _powers(pw1, pin if pin > EPS else EPS, nK)
             u = 1.0 - pin
@@ -439,23 +447,7 @@ def propagate_backward(st, w, a, anew, zs, g_new, g_a):
                     w.g_leave[o + k] = -g_sv * a[o + k]
         else:
             # forward again: survivors
-            for s in range(S):
-                surv[s] = 0.0
-            for k in range(S):
-                ak = a[o + k]
-                if ak == 0.0:
-                    continue
-                p = w.leave[o + k] / (k if k > 1 else 1)
-                p = min(max(p, 0.0), 1.0)
-                q = 1.0 - p
-                _powers(pw1, p if p > EPS else EPS, k)
-                _powers(pw2, q if q > EPS else EPS, k)
-                for s in range(k + 1):
-                    surv[s] += ak * B[k, s] * pw2[s] * pw1[k - s]
-            free = 0.0
-            for s in range(S):
-                f = K - s
-                free += (f if f > 0 else 0) * surv[s]
+            free = _survivors(a, w.leave, o, S, K, B, pw1, pw2, surv)
             pin = _pin(free, inflow)
             pc = pin if pin > EPS else EPS
             u = 1.0 - pin
