@@ -74,7 +74,9 @@ def _alive(needle: str, env: str | None = None) -> list[int]:
 
 
 def _strip(m: dict) -> dict:
-    return {k: v for k, v in m.items() if k != "wall_s"}
+    from dedp_sumo.replay.worker import WALL_CLOCK_KEYS
+
+    return {k: v for k, v in m.items() if k not in WALL_CLOCK_KEYS}
 
 
 @pytest.mark.slow

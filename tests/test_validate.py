@@ -232,7 +232,9 @@ def test_results_do_not_depend_on_workers_or_order(tiny, tmp_path):
     a = run_all(specs, workers=1, progress=False)
     rev = [RunSpec(tiny, ReplayPlan("original"), s, tmp_path / f"b{s}") for s in (3, 2, 1)]
     b = run_all(rev, workers=3, progress=False)[::-1]
-    strip = lambda r: {k: v for k, v in r.metrics.items() if k != "wall_s"}
+    from dedp_sumo.replay.worker import WALL_CLOCK_KEYS
+
+    strip = lambda r: {k: v for k, v in r.metrics.items() if k not in WALL_CLOCK_KEYS}
     assert [strip(r) for r in a] == [strip(r) for r in b]
     # the seed matters (SUMO draws each vehicle's speed factor from it)
     assert len({round(r.metrics["delay_s"], 6) for r in a}) > 1

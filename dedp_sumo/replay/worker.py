@@ -49,6 +49,8 @@ BACKEND_ENV = "DEDP_REPLAY_BACKEND"
 SCALE_SUFFIX = "."
 #: simulated seconds between checks whether every vehicle is done
 CHUNK_S = 300.0
+#: metrics that time the machine, not the simulation: they differ between equal runs
+WALL_CLOCK_KEYS = ("wall_s", "decision_ms_mean", "decision_ms_max")
 
 
 def sumo_command(spec: RunSpec, out: Path) -> list[str]:
