@@ -120,11 +120,14 @@ def test_durations_needs_finite_objective_and_adam():
         EPOptimizer(model, OptimizeConfig(reward="durations", method="em"))
 
 
-def test_synthtown_plans_score_in_the_model_is_sumo_s(tmp_path):
+def test_synthtown_plans_score_in_the_model_is_sumo_s(tmp_path, monkeypatch):
     """The plans' own schedule: the model's duration score per agent, against the
     Charypar-Nagel score SUMO measures for it (127.27 +- 0.11 over 5 seeds,
     `validate` on the bundled conversion; the linear reward is in other units)."""
     from dedp_sumo.commands.import_network import import_network
+
+    # one pass, eagerly: compiling SynthTown's step for it costs far more (~60 s cold)
+    monkeypatch.setenv("DEDP_COMPILE", "0")
 
     st = ROOT / "networks" / "synthtown"
     out = tmp_path / "st.json"

@@ -115,12 +115,14 @@ def test_convergence_epoch_definition():
 
 
 @pytest.mark.sumo
-def test_sumo_scores_every_method_on_the_same_seeds_locally_and_on_ray(tmp_path, sumo_home):
+def test_sumo_scores_every_method_on_the_same_seeds_locally_and_on_ray(tmp_path, sumo_home, monkeypatch):
     """SynthTown: each method's learned policy is replayed in SUMO; its table score is
     validate's score of that RUN_DIR, and Ray gives the local pool's numbers."""
     out = tmp_path / "st"
     # mean field for the ep method: SUMO's scoring is under test here, and EP's sweeps on
-    # SynthTown cost minutes (EP in benchmark: the bench fixture)
+    # SynthTown cost minutes (EP in benchmark: the bench fixture); eagerly, since for one
+    # epoch compiling SynthTown's step costs more (~90 s cold) than it saves
+    monkeypatch.setenv("DEDP_COMPILE", "0")
     assert main(["benchmark", str(REPO / "networks" / "synthtown"), "--methods", "ep,pg", "--seeds", "1", "--epochs", "1",
                  "--ep-inference", "meanfield",
                  "--eval-every", "1", "--eval-runs", "2", "--final-runs", "4", "--no-ep-value", "--sumo-runs", "2",
@@ -142,25 +144,31 @@ def test_sumo_scores_every_method_on_the_same_seeds_locally_and_on_ray(tmp_path,
     # TRPE measured in SUMO: the model's reward on SUMO's counts, per agent
     assert table["methods"]["pg"]["sumo_trpe_per_agent"] == pytest.approx(report["policies"]["pg"]["reward"], rel=1e-12)
 
-    # --rescore: the replay files are rewritten from each policy.pt's tables (a stale one
-    # is replaced), SUMO reruns on the same seeds (the same numbers), nothing learned changes
+    # --rescore, on Ray: the replay files are rewritten from each policy.pt's tables (a
+    # stale one is replaced), SUMO reruns on the same seeds, and Ray gives the local
+    # pool's numbers, run by run; nothing learned changes (one SUMO pass for both checks:
+    # SynthTown's runs are most of this test's time; without Ray the rescore runs locally)
+    import importlib.util
+
+    backend = "ray" if importlib.util.find_spec("ray") else "local"
     pg_routes = (out / "replay" / "pg" / "routes.rou.xml").read_bytes()
     (out / "replay" / "pg" / "routes.rou.xml").write_bytes(pg_routes.replace(b'lane="20_', b'lane="20_0" x="'))
-    assert main(["benchmark", "--rescore", "--sumo-runs", "2", "--workers", "2", "--no-progress", "-o", str(out)]) == 0
+    assert main(["benchmark", "--rescore", "--sumo-runs", "2", "--workers", "2", "--backend", backend, "--no-progress",
+                 "-o", str(out)]) == 0
     assert (out / "replay" / "pg" / "routes.rou.xml").read_bytes() == pg_routes
     again = json.loads((out / "table.json").read_text())
+    assert again["sumo"]["backend"] == backend and table["sumo"]["backend"] == "local"
+    assert again["sumo"]["scores"] == {n: table["methods"][n]["sumo_score"] for n in ("ep", "pg")}
     assert again["methods"] == table["methods"]
-    assert {k: v for k, v in again.items() if k != "sumo"} == {k: v for k, v in table.items() if k != "sumo"}
-
-    from dedp_sumo.commands.benchmark import SumoScoring, sumo_scores
-
-    pytest.importorskip("ray")
-    dirs = {n: out / "replay" / n for n in ("ep", "pg")}
-    on_ray = sumo_scores(dirs, tmp_path / "ray", SumoScoring(runs=2, workers=2, backend="ray"), progress=False)
-    assert on_ray["backend"] == "ray"
-    assert on_ray["scores"] == {n: table["methods"][n]["sumo_score"] for n in ("ep", "pg")}
+    assert again["sumo_score"] == table["sumo_score"].replace("(local backend)", f"({backend} backend)")
+    assert {k: v for k, v in again.items() if k not in ("sumo", "sumo_score")} == {
+        k: v for k, v in table.items() if k not in ("sumo", "sumo_score")}
     strip = lambda doc: {(r["policy"], r["seed"]): {k: v for k, v in r["metrics"].items() if k != "wall_s"} for r in doc["per_run"]}
-    assert strip(json.loads((tmp_path / "ray" / "report.json").read_text())) == strip(report)
+    again_report = json.loads((out / "sumo" / "report.json").read_text())
+    assert again_report["seeds"] == [0, 1]
+    assert strip(again_report) == strip(report)
+    if backend != "ray":
+        pytest.skip("Ray is not installed: its numbers were not compared with the local pool's")
 
 
 def test_rescore_needs_a_finished_benchmark_dir(tmp_path, capsys):

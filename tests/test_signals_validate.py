@@ -86,7 +86,8 @@ def test_a_known_gain_is_written_and_sumo_confirms_it(tmp_path, sumo_home):
     netconvert's 42 s / 42 s program: one lane passes about 1,800 x 42/90 = 840 veh/h
     of green, so west-east queues.  The model sees the capacity bind and predicts a
     large gain from moving green to west-east; the learned program is written and
-    SUMO measures a lower delay (measured: 181 s under the own program, 37 s learned)."""
+    SUMO measures a lower delay (measured: 183 s under the own program, 20 s learned;
+    the model's value peaks at the 6th epoch, 142 margins above the own program's)."""
     from dedp_sumo.cli import main
     from dedp_sumo.commands.validate import validate
 
@@ -94,7 +95,7 @@ def test_a_known_gain_is_written_and_sumo_confirms_it(tmp_path, sumo_home):
     model_file = tmp_path / "cross.json.gz"
     assert main(["import-network", str(cfg), "--step", "10", "-o", str(model_file)]) == 0
     run = tmp_path / "run"
-    assert main(["optimize", str(model_file), "--controls", "signals", "--epochs", "15", "--lr", "0.3", "--no-progress",
+    assert main(["optimize", str(model_file), "--controls", "signals", "--epochs", "6", "--lr", "0.3", "--no-progress",
                  "-o", str(run)]) == 0
     fb = json.loads((run / "run.json").read_text())["fallback"]
     assert fb["fallen_back"] == [] and fb["value_learned"] - fb["value_own"] > 10 * fb["margin"]
@@ -115,7 +116,9 @@ def test_a_shorter_cycle_is_found_and_sumo_confirms_it(tmp_path):
     greens (``--controls cycles``), the learned program is written, and SUMO measures
     less delay.  Closed loop, the learned plan runs as the open-loop file has it, and
     the value-function controller (dedp_value), which switches on the counts, beats the
-    150 s program too."""
+    150 s program too.  One epoch: the search runs before the first (measured: factor
+    0.45 chosen, SUMO's delay 30.0 s under the own program, 17.7 s learned; two more
+    epochs change the value by 0.01)."""
     from dedp_sumo.cli import main
     from dedp_sumo.commands.validate import validate
 
@@ -123,7 +126,7 @@ def test_a_shorter_cycle_is_found_and_sumo_confirms_it(tmp_path):
     model_file = tmp_path / "cross.json.gz"
     assert main(["import-network", str(cfg), "--step", "5", "-o", str(model_file)]) == 0
     run = tmp_path / "run"
-    assert main(["optimize", str(model_file), "--controls", "cycles", "--signal-timing", "cycle", "--epochs", "3",
+    assert main(["optimize", str(model_file), "--controls", "cycles", "--signal-timing", "cycle", "--epochs", "1",
                  "--no-progress", "-o", str(run)]) == 0
     doc = json.loads((run / "run.json").read_text())
     search, fb = doc["cycle_search"], doc["fallback"]

@@ -446,7 +446,10 @@ def test_step_auto_is_the_longest_step_that_resolves_the_trips(tmp_path, capsys)
     assert not (tmp_path / "x.json.gz").exists()
 
 
-def test_optimize_repeats_the_resolution_warning(tmp_path, capsys):
+def test_optimize_repeats_the_resolution_warning(tmp_path, capsys, monkeypatch):
+    # eagerly: the grid at 60 s steps is above the compile threshold, and compiling its
+    # 6 support buckets (30-40 s cold) is not what is tested
+    monkeypatch.setenv("DEDP_COMPILE", "0")
     model_file = tmp_path / "g60.json.gz"
     assert run_cli(["import-network", GRID / "grid.sumocfg", "-o", model_file], capsys)[0] == 0
     rc, out, err = run_cli(["optimize", model_file, "--controls", "signals", "--epochs", "0", "--no-progress",

@@ -262,11 +262,15 @@ def _free_green_grid(d: Path) -> Path:
 
 
 @pytest.mark.slow
-def test_closed_loop_sets_the_policy_greens_on_the_grid(tmp_path, sumo_home):
+def test_closed_loop_sets_the_policy_greens_on_the_grid(tmp_path, sumo_home, monkeypatch):
     """A signal policy (table, green logits drawn at random so it differs from the
     scenario) runs open loop (signals.add.xml) and closed loop; SUMO then runs the
     closed-loop program, whose durations, read back from SUMO, are the open-loop file's."""
     import torch
+
+    # eagerly: the value controller's marginal costs (one pass of the grid model, above the
+    # compile threshold) would otherwise compile 6 support buckets, 30-60 s cold
+    monkeypatch.setenv("DEDP_COMPILE", "0")
 
     from dedp_sumo.commands.import_network import import_network
     from dedp_sumo.commands.validate import validate
