@@ -7,9 +7,21 @@
 * ``st_run``: one SynthTown RUN_DIR (0 epochs) for the whole session.
 * :func:`libsumo_tls`: load a scenario with libsumo in a subprocess (libsumo runs one
   simulation per process) and report the traffic lights SUMO runs.
+* :func:`build_once`, :func:`process_lock`, :func:`ray_lock`: what the test processes
+  of a parallel run share.
+
+Parallel runs (``python -m pytest -n 2``: pytest-xdist, ``--dist worksteal`` from
+pyproject.toml's addopts) are correct whatever runs where, without relying on the
+scheduler: the expensive session data (``st_run``, ``st_report`` in
+tests/test_validate.py) is built once, by the first worker that asks, under a lock in
+the folder the workers share, and the others reuse it; and one test at a time runs
+Ray (:func:`ray_lock`: a second Ray's processes would be seen by the process checks
+of tests/test_ray_backend.py, and a local ``ray.init()`` joins the ``ray start``
+cluster of tests/test_faults.py when one is running).
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -21,7 +33,69 @@ from typing import Sequence
 
 import pytest
 
+try:
+    import fcntl
+except ImportError:  # not POSIX: no lock (run the suite in one process there)
+    fcntl = None
+
 REPO = Path(__file__).resolve().parents[1]
+
+
+def shared_tmp(tmp_path_factory) -> Path:
+    """The folder the test processes of this session share: the base temporary folder,
+    or under pytest-xdist its parent (each worker's base folder is inside it)."""
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+
+
+_LOCKS: dict[str, list] = {}  # lock file -> [open file, depth] of the locks this process holds
+
+
+@contextlib.contextmanager
+def process_lock(path: Path):
+    """An exclusive lock on ``path`` across processes (flock; re-entrant within one)."""
+    key = str(path)
+    if key in _LOCKS:
+        _LOCKS[key][1] += 1
+        try:
+            yield
+        finally:
+            _LOCKS[key][1] -= 1
+        return
+    with open(path, "a+") as fh:  # closing it releases the flock
+        if fcntl is not None:
+            fcntl.flock(fh, fcntl.LOCK_EX)
+        _LOCKS[key] = [fh, 1]
+        try:
+            yield
+        finally:
+            del _LOCKS[key]
+
+
+def ray_lock(tmp_path_factory):
+    """Held while Ray runs: one Ray at a time across a parallel run's workers."""
+    return process_lock(shared_tmp(tmp_path_factory) / "ray.lock")
+
+
+@pytest.fixture
+def ray_exclusive(tmp_path_factory):
+    """For a test that runs Ray: :func:`ray_lock` while it runs."""
+    with ray_lock(tmp_path_factory):
+        yield
+
+
+def build_once(tmp_path_factory, name: str, build) -> Path:
+    """The folder ``<shared>/name`` after ``build(folder)``, built once per session: the
+    first process to ask builds it under a lock, the others wait for it and reuse it."""
+    root = shared_tmp(tmp_path_factory)
+    d, done = root / name, root / f"{name}.done"
+    with process_lock(root / f"{name}.lock"):
+        if not done.is_file():
+            shutil.rmtree(d, ignore_errors=True)  # a build that failed half-way
+            d.mkdir()
+            build(d)
+            done.touch()
+    return d
 
 
 @pytest.fixture(autouse=True, scope="session")
@@ -101,20 +175,22 @@ def netconvert_plain(out: Path, nodes: str, edges: str, *args: str) -> Path:
 def st_run(tmp_path_factory, sumo_home) -> Path:
     """SynthTown imported at sample factor 0.2 and 'optimized' for 0 epochs (the
     model's own policy), eagerly: a single pass, where compiling would cost more than
-    it saves.  Shared by the test modules that replay it; none may change it."""
+    it saves.  Shared by the test modules that replay it, and by the workers of a
+    parallel run (:func:`build_once`); none may change it."""
     from dedp_sumo.cli import main
 
-    d = tmp_path_factory.mktemp("st")
-    st = REPO / "networks" / "synthtown"
-    mp = pytest.MonkeyPatch()
-    mp.setenv("DEDP_COMPILE", "0")
-    try:
-        assert main(["import-network", str(st / "network.xml"), "--plans", str(st / "plans.xml"), "--sample-factor", "0.2",
-                     "-o", str(d / "st.json.gz")]) == 0
-        assert main(["optimize", str(d / "st.json.gz"), "--epochs", "0", "--no-progress", "-o", str(d / "run")]) == 0
-    finally:
-        mp.undo()
-    return d / "run"
+    def build(d: Path) -> None:
+        st = REPO / "networks" / "synthtown"
+        mp = pytest.MonkeyPatch()
+        mp.setenv("DEDP_COMPILE", "0")
+        try:
+            assert main(["import-network", str(st / "network.xml"), "--plans", str(st / "plans.xml"), "--sample-factor",
+                         "0.2", "-o", str(d / "st.json.gz")]) == 0
+            assert main(["optimize", str(d / "st.json.gz"), "--epochs", "0", "--no-progress", "-o", str(d / "run")]) == 0
+        finally:
+            mp.undo()
+
+    return build_once(tmp_path_factory, "st", build) / "run"
 
 
 def run_cli(argv: Sequence[str], capsys) -> tuple[int, str, str]:

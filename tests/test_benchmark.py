@@ -16,6 +16,7 @@ from dedp_sumo.model.io import save_model
 from dedp_sumo.rundir import read_policy
 from dedp_sumo.rundir import RunDir
 
+from conftest import ray_lock
 from models import signal_model
 
 REPO = Path(__file__).resolve().parents[1]
@@ -115,7 +116,7 @@ def test_convergence_epoch_definition():
 
 
 @pytest.mark.sumo
-def test_sumo_scores_every_method_on_the_same_seeds_locally_and_on_ray(tmp_path, sumo_home, monkeypatch):
+def test_sumo_scores_every_method_on_the_same_seeds_locally_and_on_ray(tmp_path, sumo_home, tmp_path_factory, monkeypatch):
     """SynthTown: each method's learned policy is replayed in SUMO; its table score is
     validate's score of that RUN_DIR, and Ray gives the local pool's numbers."""
     out = tmp_path / "st"
@@ -153,8 +154,9 @@ def test_sumo_scores_every_method_on_the_same_seeds_locally_and_on_ray(tmp_path,
     backend = "ray" if importlib.util.find_spec("ray") else "local"
     pg_routes = (out / "replay" / "pg" / "routes.rou.xml").read_bytes()
     (out / "replay" / "pg" / "routes.rou.xml").write_bytes(pg_routes.replace(b'lane="20_', b'lane="20_0" x="'))
-    assert main(["benchmark", "--rescore", "--sumo-runs", "2", "--workers", "2", "--backend", backend, "--no-progress",
-                 "-o", str(out)]) == 0
+    with ray_lock(tmp_path_factory):
+        assert main(["benchmark", "--rescore", "--sumo-runs", "2", "--workers", "2", "--backend", backend, "--no-progress",
+                     "-o", str(out)]) == 0
     assert (out / "replay" / "pg" / "routes.rou.xml").read_bytes() == pg_routes
     again = json.loads((out / "table.json").read_text())
     assert again["sumo"]["backend"] == backend and table["sumo"]["backend"] == "local"

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import netconvert_plain
+from conftest import netconvert_plain, ray_lock
 
 pytestmark = pytest.mark.sumo
 
@@ -74,8 +74,15 @@ def _session_pids(sid: int) -> list[int]:
 @pytest.fixture(scope="module")
 def ray_head(tmp_path_factory):
     """A one-node Ray cluster (``ray start --head --block``, 2 CPUs) in its own session;
-    yields its address and kills every process of that session afterwards."""
+    yields its address and kills every process of that session afterwards.  Under
+    conftest.ray_lock: no other test of a parallel run runs Ray meanwhile (a local
+    ``ray.init()`` would join this cluster)."""
     pytest.importorskip("ray")
+    with ray_lock(tmp_path_factory):
+        yield from _ray_head(tmp_path_factory)
+
+
+def _ray_head(tmp_path_factory):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]

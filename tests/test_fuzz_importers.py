@@ -98,6 +98,9 @@ DEADLINE_S = float(os.environ.get("DEDP_FUZZ_DEADLINE_S", "60"))
 #: the input a few times, nothing legitimate comes near this
 MEMORY_MB = float(os.environ.get("DEDP_FUZZ_MEMORY_MB", "256"))
 REPORT = os.environ.get("DEDP_FUZZ_REPORT")
+if REPORT and os.environ.get("PYTEST_XDIST_WORKER"):
+    # each worker of a parallel run would write the summary of its share of the targets
+    raise pytest.UsageError("DEDP_FUZZ_REPORT: the summary is one process's; run this module without -n")
 
 
 # --------------------------------------------------------------------------- targets

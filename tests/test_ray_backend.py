@@ -78,7 +78,7 @@ def _strip(m: dict) -> dict:
 
 
 @pytest.mark.slow
-def test_ray_results_equal_the_local_pool_and_faults_are_reported_alike(chain, tmp_path):
+def test_ray_results_equal_the_local_pool_and_faults_are_reported_alike(chain, tmp_path, ray_exclusive):
     from dedp_sumo.replay.backends import run_all
 
     assert not ray.is_initialized()

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import REPO, netconvert_plain, run_cli
+from conftest import REPO, build_once, netconvert_plain, run_cli
 from dedp_sumo.replay.fidelity import fidelity, r2_mae
 from dedp_sumo.replay.plan import ReplayPlan, RunSpec, Scenario
 
@@ -26,12 +26,15 @@ ST_VEHICLES = 50 * 5  # 50 agents at sample factor 0.2 -> sumo --scale 5
 
 
 @pytest.fixture(scope="module")
-def st_report(st_run, tmp_path_factory):
+def st_report(st_run, tmp_path_factory) -> Path:
+    """The REPORT_DIR of validate on SynthTown (2 seeds, closed loop too), built once
+    (by one worker of a parallel run: conftest.build_once)."""
     from dedp_sumo.commands.validate import validate
 
-    rep = tmp_path_factory.mktemp("st_report")
-    res = validate(st_run, rep, runs=2, seed=3, baselines=("original",), workers=2, closed_loop=True, progress=False)
-    return res, rep
+    def build(rep: Path) -> None:
+        validate(st_run, rep, runs=2, seed=3, baselines=("original",), workers=2, closed_loop=True, progress=False)
+
+    return build_once(tmp_path_factory, "st_report", build)
 
 
 def _tripinfos(path: Path) -> list[dict]:
@@ -40,7 +43,7 @@ def _tripinfos(path: Path) -> list[dict]:
 
 @pytest.mark.slow
 def test_synthtown_report(st_report, st_run):
-    res, rep = st_report
+    rep = st_report
     doc = json.loads((rep / "report.json").read_text())
     assert doc["runs"] == 2 and doc["seeds"] == [3, 4]
     assert set(doc["policies"]) == {"original", "dedp", "dedp_closed_loop"}
@@ -68,7 +71,7 @@ def test_synthtown_report(st_report, st_run):
 @pytest.mark.slow
 def test_metrics_match_tripinfo(st_report):
     """delay, travel time and waiting recomputed from one run's tripinfo by hand."""
-    res, rep = st_report
+    rep = st_report
     doc = json.loads((rep / "report.json").read_text())
     run = next(r for r in doc["per_run"] if r["policy"] == "dedp" and r["seed"] == 4)
     ti = _tripinfos(rep / "runs" / "dedp" / "seed4" / "tripinfo.xml")
@@ -88,7 +91,7 @@ def test_metrics_match_tripinfo(st_report):
 @pytest.mark.slow
 def test_fidelity_synthtown(st_report, st_run):
     """R^2 recomputed from the runs' counts, and the done-when threshold."""
-    res, rep = st_report
+    rep = st_report
     doc = json.loads((rep / "report.json").read_text())
     fid = doc["fidelity"]
     counts = []
@@ -115,7 +118,7 @@ def test_fidelity_synthtown(st_report, st_run):
 
 @pytest.mark.slow
 def test_fidelity_perfect_and_shifted_prediction(st_report):
-    res, rep = st_report
+    rep = st_report
     with np.load(rep / "runs" / "dedp" / "seed3" / "counts.npz") as z:
         times, ids, c = z["times"], [str(x) for x in z["locations"]], z["counts"].astype(float) * 0.2
     kinds = {i: ("facility" if i.startswith("fac:") else "link") for i in ids}
@@ -131,7 +134,7 @@ def test_fidelity_perfect_and_shifted_prediction(st_report):
 @pytest.mark.slow
 def test_closed_loop_synthtown(st_report):
     """The policy releases every departure (home and work) and everybody arrives."""
-    res, rep = st_report
+    rep = st_report
     m = json.loads((rep / "runs" / "dedp_closed_loop" / "seed3" / "metrics.json").read_text())
     assert m["controller"]["released"] == 2 * ST_VEHICLES
     assert m["controller"]["held_at_end"] == 0
