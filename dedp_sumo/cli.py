@@ -81,6 +81,10 @@ def build_parser() -> argparse.ArgumentParser:
                      help="which splits optimize may control: 'destination' (default) only where the through traffic is bound "
                           "for one facility; 'any' the paper's aggregate splits, also where it is bound for several (the model "
                           "then cannot tell who arrives where)")
+    imp.add_argument("--road-model", choices=("cells", "memoryless"), default="cells",
+                     help="'cells' (default): each link a chain of cells, one per step of its free-flow time, so that a "
+                          "vehicle needs its free-flow time and a platoon keeps its shape; 'memoryless': each link one "
+                          "location that vehicles leave at a constant rate (geometric travel times)")
     imp.add_argument("-o", "--output", type=Path, required=True, help="model file to write (.json or .json.gz)")
     imp.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
@@ -121,6 +125,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             model = import_network(
                 args.source, args.output, plans=args.plans, routes=args.routes, begin_s=args.begin,
                 end_s=args.end, step_s=args.step, sample_factor=args.sample_factor, route_choice=args.route_choice,
+                road_cells=args.road_model == "cells",
             )
             s = model.summary()
             if args.json:
@@ -130,6 +135,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                     f"{args.output}: {s['road_links']} road links, {s['facilities']} facilities, {s['events']} events, "
                     f"{s['agents']} agents, {s['signals']} signals ({s['signal_phases']} phases), "
                     f"{s['diverges']} diverges; {s['steps']} steps of {s['step_s']:g} s from {s['begin_s']:g} s ({s['source_format']})"
+                    + (f"; links as {s['cells']} cells" if s["road_cells"] else "")
                 )
             warning = model.resolution_warning()
             if warning:

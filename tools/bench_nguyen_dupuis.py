@@ -97,9 +97,10 @@ def predicted_trip_s(model_file: Path, prediction: Path) -> float:
 def engine_size(model_file: Path) -> dict:
     """What makes an epoch expensive: the compiled model's kernel entries per step."""
     from dedp_sumo.inference.compiled import compile_model
+    from dedp_sumo.model.cells import with_cells
     from dedp_sumo.model.io import load_model
 
-    cm = compile_model(load_model(model_file))
+    cm = compile_model(with_cells(load_model(model_file)).model)
     return {"kernel_entries_per_step": int(cm.kernel_entries), "steps": int(cm.H), "locations": int(cm.M),
             "support_buckets": len(cm.buckets)}
 

@@ -353,7 +353,7 @@ def _train_pair(model: Model, task: DedpTask, config: BenchmarkConfig, name: str
     ev = Evaluator(task, runs=config.eval_runs, seed=1000 + seed)
     tr = train(method, config.epochs, ev, seed, config.eval_every, tick)
     sample = ev.sample(method.sampler_policy(), runs=config.final_runs, seed=2000 + seed)
-    mean_counts = task.cm.to_model_order(sample.mean.T).T.cpu().numpy()
+    mean_counts = task.cells.to_links(task.cm.to_model_order(sample.mean.T).T.cpu().numpy())
     epv = ev.ep_value(method.ep_policy()) if config.ep_value else None
     run = MethodRun(tr, sample.value, sample.value_se, epv, mean_counts)
     if hasattr(method, "local_policy"):

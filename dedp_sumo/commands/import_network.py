@@ -34,6 +34,7 @@ def import_network(
     step_s: float | str = 60.0,
     sample_factor: float | None = None,
     route_choice: str = "destination",
+    road_cells: bool = True,
 ) -> Model:
     """Read ``source`` (+ demand), build the model and write it atomically to ``output``.
 
@@ -43,7 +44,7 @@ def import_network(
     if step_s == "auto":
         # routes and link times do not depend on the step, so a first build finds it
         model = _import(Path(source), plans, routes, begin_s, end_s, 60.0, sample_factor, route_choice)
-        step_s = model.step_resolution()["resolving_step_s"]
+        step_s = dataclasses.replace(model, road_cells=bool(road_cells)).step_resolution()["resolving_step_s"]
         if step_s != model.time.step_s:
             model = _import(Path(source), plans, routes, begin_s, end_s, step_s, sample_factor, route_choice)
     else:
@@ -51,7 +52,7 @@ def import_network(
             raise ConfigError(f"--step {step_s}: the time step must be positive seconds or auto")
         model = _import(Path(source), plans, routes, begin_s, end_s, float(step_s), sample_factor, route_choice)
     # a program that never switches cannot be retimed: the model runs Webster's instead
-    model = replace_never_switching(model)
+    model = dataclasses.replace(replace_never_switching(model), road_cells=bool(road_cells))
     if model.sumo_config and os.path.isabs(model.sumo_config):
         # the model file names its scenario relative to itself (Model.sumo_config)
         model = dataclasses.replace(model, sumo_config=os.path.relpath(model.sumo_config, Path(output).resolve().parent))

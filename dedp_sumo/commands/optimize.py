@@ -192,7 +192,7 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     rd = RunDir(run_dir)
     rd.write_policy(policy_doc(opt, tables, model_file))
     rd.write_training(opt.history)
-    rd.write_prediction(model, opt.cm.to_model_order(traj.mean.T).T.cpu().numpy())
+    rd.write_prediction(model, opt.link_counts(traj.mean))
     _plot_training(opt, rd.file(PLOT))
     written, omitted = _write_sumo_files(opt, rd, model_file, decision, tables, adaptive, confirmation)
     written = [POLICY, TRAINING, PREDICTION, PLOT] + written

@@ -155,6 +155,8 @@ def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.
     O(S): on a city the facilities, whose supports are their number of users, hold
     most of the kernel entries.
     """
+    if model.road_cells and not model.cell_model:
+        raise ValueError(f"model {model.name}: its links move as cells; compile with_cells(model).model (model/cells.py)")
     dev = torch.device(device)
     M = len(model.locations)
     K = support_sizes(model)
@@ -202,7 +204,8 @@ def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.
     dt = model.time.step_s
     is_link = torch.tensor([l.is_link for l in locs], device=dev)
     tff = np.array([l.free_flow_time_s if l.is_link else 0.0 for l in locs])
-    p_ff = np.where(tff > 0, -np.expm1(-dt / np.where(tff > 0, tff, 1.0)), 1.0)
+    tff_ = np.where(tff > 0, tff, 1.0)
+    p_ff = np.where(tff > 0, np.minimum(1.0, dt / tff_) if model.road_cells else -np.expm1(-dt / tff_), 1.0)
     cap = np.array([l.flow_capacity_vps * dt if l.is_link else math.inf for l in locs])
     storage = np.array([l.storage_veh if l.is_link else math.inf for l in locs])
     ev = model.events

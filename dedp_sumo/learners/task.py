@@ -15,6 +15,7 @@ from dedp_sumo.errors import ConfigError
 from dedp_sumo.inference.compiled import CompiledModel, compile_model
 from dedp_sumo.inference.ep import Engine
 from dedp_sumo.inference.kernel import StepControls, backlog_fraction
+from dedp_sumo.model.cells import with_cells
 from dedp_sumo.model.core import Model
 from dedp_sumo.optim.policies import CONTROLS, ControlMap
 
@@ -68,13 +69,15 @@ class DedpTask:
             raise ConfigError(f"action_mode {action_mode!r}: choose {' or '.join(ACTION_MODES)}")
         self.control_kinds, self.action_mode = controls, action_mode
         self.scale = {**RESIDUAL_SCALE, **(residual_scale or {})}
-        cm = compile_model(model, device=device, dtype=dtype)
+        #: the model the dynamics run on (its links as cells; model/cells.py)
+        self.cells = with_cells(model)
+        cm = compile_model(self.cells.model, device=device, dtype=dtype)
         self.cm: CompiledModel = cm
         pos = torch.as_tensor([int(cm.position[d.facility]) for d in model.departures], dtype=torch.long, device=cm.device)
         self.engine = Engine(cm, pos, compile=False)
         # one interval over the whole horizon: the actions are per step, the map is
         # only used for its base logits, softmaxes and the planned departure curve
-        self.cmap = ControlMap(model, cm, controls, route_interval_s=1e12, signal_interval_s=1e12)
+        self.cmap = ControlMap(self.cells.model, cm, controls, route_interval_s=1e12, signal_interval_s=1e12)
         self.cmap.set_curve(self.cmap.base_dep_logit)
         self.curve = self.cmap._curve  # [n_dep, H] planned cumulative departures (the schedule)
         self.M, self.H, self.n_dep = cm.M, cm.H, len(model.departures)

@@ -14,6 +14,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 #: MATSim's default space one vehicle takes in a jam (m per vehicle and lane).
 VEHICLE_SPACE_M = 7.5
 
@@ -204,18 +206,13 @@ class Scoring:
 #: model travel time (one step per link crossed) against free flow above which the
 #: model warns (Model.resolution_warning)
 RESOLUTION_RATIO = 2.0
+#: a link's free-flow time short of a whole number of steps by less than this share of a
+#: step takes that whole number of steps (model/cells.py: a link 2.98 steps long gets 3
+#: cells that move every step, 0.7% too slow, not 2 that hold a third back each step)
+WHOLE_STEP_TOL = 0.05
 #: the steps ``--step auto`` chooses from (s): each divides a minute, so step ends fall
 #: on whole minutes, as SUMO's and MATSim's outputs are usually binned
 STEP_LADDER = (60.0, 30.0, 20.0, 15.0, 10.0, 6.0, 5.0, 4.0, 3.0, 2.0, 1.0)
-
-
-def resolving_step(leg_links_mean: float, leg_free_flow_s_mean: float) -> float:
-    """The longest step of STEP_LADDER at which a leg's model minimum (one step per
-    link) is within RESOLUTION_RATIO of its free-flow time (1 s if none is)."""
-    if leg_links_mean <= 0 or leg_free_flow_s_mean <= 0:
-        return STEP_LADDER[0]
-    bound = RESOLUTION_RATIO * leg_free_flow_s_mean / leg_links_mean
-    return next((s for s in STEP_LADDER if s <= bound + 1e-9), STEP_LADDER[-1])
 
 
 @dataclass(frozen=True)
@@ -251,6 +248,15 @@ class Model:
     sample_factor: float = 1.0
     #: optional path (relative to the model file) of the SUMO scenario used for replay
     sumo_config: str = ""
+    #: links move vehicles as chains of cells (model/cells.py): a cell's vehicles leave
+    #: within a step at free flow with probability min(1, dt / t_ff), a memoryless
+    #: link's with 1 - exp(-dt / t_ff)
+    road_cells: bool = False
+    #: this model is the cells of a user's model (model/cells.py), what the inference runs on
+    cell_model: bool = False
+    #: the spread of the vehicles' desired speeds (SUMO's vType speedDev: 0.1 for cars),
+    #: which spreads a platoon's travel times along a chain of cells (model/cells.py)
+    speed_dev: float = 0.0
 
     @property
     def road_links(self) -> tuple[int, ...]:
@@ -266,22 +272,49 @@ class Model:
     def step_resolution(self) -> dict:
         """How the time step resolves travel on the demand's own routes.
 
-        Arrivals on a link can leave it from the next step on, so in the model a leg
-        takes at least one step per link it crosses, however short the links.  Where
-        links take much less than a step at free flow, the model's travel times are
-        too long (and its congestion is wrong) whatever the policy."""
+        Arrivals at a location can leave it from the next step on, so in the model a
+        leg takes at least one step per link it crosses (per cell, model/cells.py),
+        however short the links.  Where links take much less than a step at free flow,
+        the model's travel times are too long (and its congestion is wrong) whatever
+        the policy."""
         dt = self.time.step_s
         links = [self.locations[i] for i in self.road_links]
         legs = [leg.route for ag in self.agents for leg in ag.legs if leg.route]
-        ff = [sum(self.locations[i].free_flow_time_s for i in r) for r in legs]
-        n = [len(r) for r in legs]
+        tff = np.array([l.free_flow_time_s for l in self.locations])
+        # a leg's runs of links in one chain (model/cells.py), each crossed as one
+        # stretch: [free-flow s] per stretch, and which leg it belongs to
+        chain_of = np.arange(len(self.locations))
+        if self.road_cells:
+            from dedp_sumo.model.cells import chains
+
+            for k, ch in enumerate(chains(self)):
+                chain_of[ch] = len(self.locations) + k
+        stretch_s, stretch_leg = [], []
+        for j, r in enumerate(legs):
+            for i, link in enumerate(r):
+                if i and chain_of[link] == chain_of[r[i - 1]]:
+                    stretch_s[-1] += tff[link]
+                else:
+                    stretch_s.append(float(tff[link]))
+                    stretch_leg.append(j)
+        stretch_s, stretch_leg = np.array(stretch_s), np.array(stretch_leg, dtype=np.int64)
+
+        def model_min_s(step: float) -> float:
+            """Mean over legs of the fewest steps the model needs, in seconds."""
+            if not legs:
+                return 0.0
+            n = np.maximum(1, np.floor(stretch_s / step + WHOLE_STEP_TOL)) if self.road_cells else np.ones(len(stretch_s))
+            return float(np.bincount(stretch_leg, weights=n, minlength=len(legs)).mean() * step)
+
         mean = lambda xs: float(sum(xs) / len(xs)) if xs else 0.0
+        ff = mean([float(tff[list(r)].sum()) for r in legs])
+        fits = [s for s in STEP_LADDER if ff > 0 and model_min_s(s) <= RESOLUTION_RATIO * ff + 1e-9]
         return {
             "links_shorter_than_step": sum(1 for l in links if l.free_flow_time_s < dt),
-            "leg_links_mean": mean(n),
-            "leg_free_flow_s_mean": mean(ff),
-            "leg_model_min_s_mean": mean([k * dt for k in n]),
-            "resolving_step_s": resolving_step(mean(n), mean(ff)),
+            "leg_links_mean": mean([len(r) for r in legs]),
+            "leg_free_flow_s_mean": ff,
+            "leg_model_min_s_mean": model_min_s(dt),
+            "resolving_step_s": STEP_LADDER[0] if ff <= 0 else (fits[0] if fits else STEP_LADDER[-1]),
         }
 
     def resolution_warning(self) -> str | None:
@@ -297,6 +330,12 @@ class Model:
                 f"{ff / 60:.1f} min at free flow ({r['links_shorter_than_step']} of {len(self.road_links)} links take less "
                 f"than a step); import with --step {fix:g} (or --step auto) or a network with longer links for travel "
                 f"times the model resolves")
+
+    def cell_total(self) -> int:
+        """Locations the road links take in the inference: one each, or their cells."""
+        from dedp_sumo.model.cells import with_cells
+
+        return with_cells(self).n_cells
 
     def summary(self) -> dict:
         return {
@@ -318,4 +357,6 @@ class Model:
             "steps": self.time.steps,
             "sample_factor": self.sample_factor,
             "resolution": self.step_resolution(),
+            "road_cells": self.road_cells,
+            "cells": self.cell_total(),
         }

@@ -32,6 +32,7 @@ from dedp_sumo.inference.compiled import CompiledModel, compile_model
 from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, Trajectory, ep_messages, ep_value, forward_messages
 from dedp_sumo.inference.options import EngineOptions
 from dedp_sumo.inference.signal_timing import STARTUP_LOST_S, SignalTiming
+from dedp_sumo.model.cells import with_cells
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.reward import activity_terms
 from dedp_sumo.optim.coordination import Progression
@@ -192,16 +193,20 @@ class EPOptimizer:
         self.model, self.config = model, config
         self.engine_options = engine_options or EngineOptions.from_env()
         seed_everything(config.seed)
-        self.cm: CompiledModel = compile_model(model, device=config.device, fit_buckets=self.engine_options.fit_buckets)
+        #: the model the inference runs on: the user's, its links cut into cells where
+        #: the model file says so (same indices; model/cells.py)
+        self.cells = with_cells(model)
+        dyn = self.cells.model
+        self.cm: CompiledModel = compile_model(dyn, device=config.device, fit_buckets=self.engine_options.fit_buckets)
         pos = torch.as_tensor([int(self.cm.position[d.facility]) for d in model.departures], dtype=torch.long, device=self.cm.device)
-        timing = SignalTiming(model, self.cm, config.lost_time_s) if config.signal_timing == "cycle" and model.signals else None
+        timing = SignalTiming(dyn, self.cm, config.lost_time_s) if config.signal_timing == "cycle" and model.signals else None
         self.engine = Engine(self.cm, pos, timing=timing, options=self.engine_options)
-        self.cmap = ControlMap(model, self.cm, config.controls, config.route_interval_s, config.signal_interval_s, config.departure_interval_s,
+        self.cmap = ControlMap(dyn, self.cm, config.controls, config.route_interval_s, config.signal_interval_s, config.departure_interval_s,
                                cycle_control=timing is not None)
         self.policy = TablePolicy(self.cmap) if config.policy == "table" else NNPolicy(self.cmap)
         self.params = [p for p in self.policy.parameters() if p.requires_grad]
-        self.reward = resolve_reward(model, config)
-        terms = activity_terms(model) if self.reward == "durations" else None
+        self.reward = resolve_reward(dyn, config)
+        terms = activity_terms(dyn) if self.reward == "durations" else None
         self.objective = Objective(config.objective, config.gamma, ActivityScore(terms, self.cm) if terms else None)
         lr = config.lr * (0.01 if config.policy == "nn" else 1.0)  # see epoch(): NN steps are global
         self.opt = torch.optim.Adam(self.params, lr=lr) if self.params else None
@@ -223,6 +228,11 @@ class EPOptimizer:
         self.shift = max(0.0, -float(self.cm.reward.min())) * self.population * (self.cm.H + 1)
 
     # -- evaluation --------------------------------------------------------------
+    def link_counts(self, mean: torch.Tensor) -> np.ndarray:
+        """``[T, M]`` expected counts per location of the user's model (cells summed
+        into their links) from a trajectory's flat-order ``mean``."""
+        return self.cells.to_links(self.cm.to_model_order(mean.T).T.cpu().numpy())
+
     def evaluate(self) -> Trajectory:
         with torch.no_grad():
             return forward_messages(self.engine, self.policy, self.betas, self.objective)

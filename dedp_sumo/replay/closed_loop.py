@@ -200,6 +200,7 @@ class ClosedLoopController(Controller):
         import torch
 
         from dedp_sumo.inference.compiled import compile_model
+        from dedp_sumo.model.cells import with_cells
         from dedp_sumo.model.io import load_model
         from dedp_sumo.rundir import read_policy
         from dedp_sumo.optim.policies import ControlMap, NNPolicy, TablePolicy
@@ -211,8 +212,9 @@ class ClosedLoopController(Controller):
         self.model = model = spec.model if spec.model is not None else load_model(spec.model_file)
         doc = read_policy(spec.policy_file)
         cfg = doc["config"]
-        self.cm = cm = compile_model(model)
-        self.cmap = ControlMap(model, cm, tuple(cfg["controls"]), cfg["route_interval_s"], cfg["signal_interval_s"],
+        self.cells = with_cells(model)
+        self.cm = cm = compile_model(self.cells.model)
+        self.cmap = ControlMap(self.cells.model, cm, tuple(cfg["controls"]), cfg["route_interval_s"], cfg["signal_interval_s"],
                                cfg.get("departure_interval_s"))
         self.policy = TablePolicy(self.cmap) if doc["policy_kind"] == "table" else NNPolicy(self.cmap)
         self.policy.load_state_dict(doc["state_dict"])
@@ -368,7 +370,7 @@ class ClosedLoopController(Controller):
         t = int(min(max((time_s - tg.begin_s) // tg.step_s, 0), tg.steps - 1))
         counts, departed = self._observe(traci, time_s)
         cm = self.cm
-        flat = torch.as_tensor(counts[cm.order], dtype=cm.dtype)
+        flat = torch.as_tensor(self.cells.spread(counts)[cm.order], dtype=cm.dtype)
         dep = torch.as_tensor(departed, dtype=cm.dtype)
         with torch.no_grad():
             ctrl = self.policy(t, flat, dep)
