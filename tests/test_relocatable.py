@@ -153,6 +153,9 @@ def test_matsim_equil_import_optimize_validate_from_elsewhere(tmp_path, monkeypa
                             "-o", "report"], capsys)
     assert rc == 0, err
     report = json.loads((elsewhere / "report" / "report.json").read_text())
+    # the summary line leads with the road links' fidelity; the model's delay beside SUMO's
+    assert "\nfidelity: road links R^2 " in out and "; all locations R^2 " in out, out
+    assert f"delay per vehicle: model {report['fidelity']['delay_s']['model']:.1f} s" in out, out
     assert report["scenario"]["name"] == "equil test network"
     assert Path(report["scenario"]["sumocfg"]).name == "equil_test_network.sumocfg"
     for policy in ("original", "dedp"):

@@ -114,6 +114,36 @@ def test_fidelity_synthtown(st_report, st_run):
     assert np.allclose(total[:5], ST_VEHICLES) and abs(total[-1] - ST_VEHICLES) < 1e-9
     # the optimizer's objective evaluated on SUMO's counts agrees with the model's prediction of it
     assert doc["policies"]["dedp"]["reward"] == pytest.approx(doc["model_reward_per_agent"], rel=0.02)
+    # the mean delay per vehicle: the model's from optimize's run.json, SUMO's the dedp policy's
+    run = json.loads((st_run / "run.json").read_text())
+    assert fid["delay_s"] == {"model": pytest.approx(run["predicted_delay"]["delay_s"]),
+                              "sumo": pytest.approx(doc["policies"]["dedp"]["delay_s"])}
+    assert fid["delay_s"]["model"] > 0
+    md = (rep / "report.md").read_text()
+    assert f"Road links (the headline): **R^2 {fid['link']['r2']:.3f}**" in md
+    assert f"{fid['delay_s']['model']:.1f} s predicted by the model, {fid['delay_s']['sumo']:.1f} s measured in SUMO" in md
+
+
+def test_the_fidelity_headline_is_the_road_links():
+    """validate's summary line and report.md lead with the road links' R^2 (the
+    facilities' cumulative counts make the overall one near-perfect), the others labelled."""
+    from dedp_sumo.replay.report import fidelity_line, markdown
+
+    fid = {"r2": 0.991, "mae": 0.1, "n": 30, "link": {"r2": -0.3, "mae": 0.2, "n": 20},
+           "facility": {"r2": 0.999, "mae": 0.05, "n": 10}, "delay_s": {"model": 1.84, "sumo": 14.6}}
+    assert fidelity_line(fid) == ("fidelity: road links R^2 -0.300, MAE 0.200; all locations R^2 0.991, MAE 0.100; "
+                                  "facilities R^2 0.999, MAE 0.050; delay per vehicle: model 1.8 s, SUMO 14.6 s")
+    # no SUMO figure (dedp failed): no delay; no links: the overall figure alone
+    assert fidelity_line({"r2": 0.5, "mae": 1.0, "n": 3, "delay_s": {"model": 2.0, "sumo": None}}) == \
+        "fidelity: all locations R^2 0.500, MAE 1.000"
+    assert fidelity_line({"r2": None, "mae": None, "note": "no prediction.csv"}) is None
+    doc = {"scenario": {"name": "s", "sumocfg": "s.sumocfg", "scale": 1.0, "begin_s": 0.0, "end_s": 60.0}, "runs": 1, "seeds": [0],
+           "policies": {}, "fidelity": fid}
+    md = markdown(doc)
+    assert "Road links (the headline): **R^2 -0.300**, MAE 0.200; all locations R^2 0.991" in md
+    rows = [l for l in md.splitlines() if l.startswith("| ") and l.split(" | ")[0][2:] in ("road links", "all locations", "facilities")]
+    assert [r.split(" | ")[0][2:] for r in rows] == ["road links", "all locations", "facilities"]
+    assert "1.8 s predicted by the model, 14.6 s measured in SUMO under dedp" in md
 
 
 @pytest.mark.slow

@@ -23,6 +23,7 @@ import numpy as np
 from dedp_sumo.errors import ConfigError, XMLFormatError
 from dedp_sumo.filenames import find_path
 from dedp_sumo.inference.options import ENGINES, EngineOptions
+from dedp_sumo.model.delay import predicted_delay
 from dedp_sumo.model.io import load_model
 from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, saved_config
 from dedp_sumo.optim.export import policy_doc, policy_tables
@@ -163,7 +164,8 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     the model) and fall back too unless SUMO confirms their gain; SUMO writes into a
     temporary folder, and RUN_DIR is written only afterwards, so a failure there leaves
     it as it was.  ``notify`` receives the progress line and why a model is not confirmed.
-    ``prediction.csv`` is the model's prediction under what the outputs hold.
+    ``prediction.csv`` is the model's prediction under what the outputs hold, and
+    run.json's ``predicted_delay`` its mean delay per vehicle (:mod:`dedp_sumo.model.delay`).
     ``run.json`` records the decision under ``fallback`` (and SUMO's under ``confirm``), and the model file relative
     to RUN_DIR with its sha256 (``bundle_model``: a copy in RUN_DIR;
     :meth:`dedp_sumo.rundir.RunDir.model_record`)."""
@@ -192,7 +194,8 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     rd = RunDir(run_dir)
     rd.write_policy(policy_doc(opt, tables, model_file))
     rd.write_training(opt.history)
-    rd.write_prediction(model, opt.cm.to_model_order(traj.mean.T).T.cpu().numpy())
+    counts = opt.cm.to_model_order(traj.mean.T).T.cpu().numpy()
+    rd.write_prediction(model, counts)
     _plot_training(opt, rd.file(PLOT))
     written, omitted = _write_sumo_files(opt, rd, model_file, decision, tables, adaptive, confirmation)
     written = [POLICY, TRAINING, PREDICTION, PLOT] + written
@@ -201,7 +204,9 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     value = float(opt.history[-1]["value"]) if opt.history else \
         float(decision.value_learned if decision is not None else traj.value)
     doc = {"epochs": opt.epoch_index, "value": value, "value_per_agent": value / opt.population,
-           "reward": opt.reward, "config": asdict(opt.config), "engine": asdict(opt.engine_options), "outputs": written}
+           "reward": opt.reward, "config": asdict(opt.config), "engine": asdict(opt.engine_options), "outputs": written,
+           # what validate sets against SUMO's delay of the replayed dedp policy
+           "predicted_delay": predicted_delay(model, counts, tables["planned_curve"], tables["departure_curve"])}
     if opt.ep_refreshes:
         doc["ep_sweeps"] = opt.ep_refreshes  # per message refresh: the sweeps EP ran to converge
     if decision is not None:

@@ -7,8 +7,10 @@ same seeds ``seed .. seed + runs - 1``, each run in its own process
 (:mod:`dedp_sumo.replay.pool`).  REPORT_DIR receives ``report.json``, ``report.md``,
 ``distribution.png`` / ``.csv`` (vehicles at each activity and on roads over the day
 per policy), ``fidelity.png`` (the model's predicted counts against SUMO's, dedp
-policy), ``comparison.png``, and ``runs/<policy>/seed<k>/`` with each run's SUMO
-outputs.  A run that crashes or hangs is listed with its reason; the report is
+policy: road links, the headline, and all locations), ``comparison.png``, and
+``runs/<policy>/seed<k>/`` with each run's SUMO outputs.  ``report.json``'s
+``fidelity`` also sets the model's mean delay per vehicle (RUN_DIR's run.json,
+:mod:`dedp_sumo.model.delay`) against SUMO's under dedp (``delay_s``).  A run that crashes or hangs is listed with its reason; the report is
 written anyway.  ``--backend ray`` runs the same runs as Ray tasks, on the cluster at
 ``--ray-address`` or on a local Ray (:mod:`dedp_sumo.replay.ray_backend`).
 """
@@ -213,6 +215,9 @@ def validate(
         fid = fidelity(p_times, p_ids, pred, times, ids, measured * model.sample_factor, kinds)
         fid["runs"] = sum(1 for r in results if r.policy == "dedp" and r.ok)
         fid["units"] = "model individuals (SUMO vehicles x sample factor)"
+    # the model's mean delay per vehicle (optimize's run.json) against SUMO's under dedp
+    fid["delay_s"] = {"model": (info.meta.get("predicted_delay") or {}).get("delay_s"),
+                      "sumo": policies.get("dedp", {}).get("delay_s")}
     predicted_reward = None
     if pred_file is not None and model.agents:
         from dedp_sumo.model.reward import reward_weights
@@ -300,6 +305,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _run(args) -> int:
+    from dedp_sumo.replay import report as rep
+
     baselines = None if args.baselines is None else tuple(b.strip() for b in args.baselines.split(",") if b.strip())
     res = validate(args.run_dir, args.output, runs=args.runs, seed=args.seed, baselines=baselines, workers=args.workers,
                    closed_loop=args.closed_loop, timeout_s=args.timeout, end_s=args.end, backend=args.backend,
@@ -311,10 +318,10 @@ def _run(args) -> int:
         rows.append(f"{name}: delay {d:.1f} s" if d is not None else f"{name}: no successful run")
         if sc is not None:
             rows[-1] += f", score {sc:.2f}"
-    fid = res.report["fidelity"]
     print("; ".join(rows))
-    if fid.get("r2") is not None:
-        print(f"fidelity R^2 {fid['r2']:.3f}, MAE {fid['mae']:.3f}")
+    line = rep.fidelity_line(res.report["fidelity"])
+    if line:
+        print(line)
     if res.failed:
         print(f"{res.failed} run(s) failed; see {res.report_dir / 'report.md'}", file=sys.stderr)
     print(f"{res.report_dir}: wrote {', '.join(res.outputs)}")

@@ -16,11 +16,12 @@ def leg_free_flow_s(model: Model, route) -> float:
     return sum(model.locations[i].free_flow_time_s for i in route)
 
 
-def planned_departures(model: Model):
-    """Per departure control: lists of (planned arrival, planned departure) in seconds."""
+def planned_legs(model: Model):
+    """Per departure control: (planned arrival, planned departure, agent, leg), indices
+    of every leg that starts at its facility, arriving at free flow after the previous leg."""
     fac_to_ctrl = {d.facility: i for i, d in enumerate(model.departures)}
-    spells: list[list[tuple[float, float]]] = [[] for _ in model.departures]
-    for ag in model.agents:
+    spells: list[list[tuple[float, float, int, int]]] = [[] for _ in model.departures]
+    for a, ag in enumerate(model.agents):
         t = model.time.begin_s
         for i, act in enumerate(ag.activities[:-1]):
             arrive = t
@@ -34,9 +35,14 @@ def planned_departures(model: Model):
                 dep = arrive
             dep = max(dep, arrive)
             if act.facility in fac_to_ctrl:
-                spells[fac_to_ctrl[act.facility]].append((arrive, dep))
+                spells[fac_to_ctrl[act.facility]].append((arrive, dep, a, i))
             t = dep + leg_free_flow_s(model, ag.legs[i].route)
     return spells
+
+
+def planned_departures(model: Model):
+    """Per departure control: lists of (planned arrival, planned departure) in seconds."""
+    return [[(a, d) for a, d, _, _ in legs] for legs in planned_legs(model)]
 
 
 def planned_departure_rates(model: Model, max_rate: float = 1.0) -> np.ndarray:

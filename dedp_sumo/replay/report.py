@@ -104,13 +104,14 @@ def markdown(report: dict) -> str:
     fid = report.get("fidelity") or {}
     lines += ["", "## Fidelity (model prediction vs SUMO, dedp policy, model units)", ""]
     if fid.get("r2") is not None or fid.get("mae") is not None:
+        link = fid.get("link") or {}
+        if link.get("n"):
+            lines += [f"Road links (the headline): **R^2 {_fmt(link.get('r2'), digits=3)}**, MAE {_fmt(link.get('mae'), digits=3)}; "
+                      f"all locations R^2 {_fmt(fid.get('r2'), digits=3)} (facilities' cumulative counts raise it).", ""]
         lines.append("| locations | R^2 | MAE | points |")
         lines.append("|---|---|---|---|")
-        lines.append(f"| all | {_fmt(fid.get('r2'), digits=3)} | {_fmt(fid.get('mae'), digits=3)} | {fid.get('n')} |")
-        for kind in ("link", "facility"):
-            if kind in fid:
-                k = fid[kind]
-                lines.append(f"| {kind} | {_fmt(k.get('r2'), digits=3)} | {_fmt(k.get('mae'), digits=3)} | {k.get('n')} |")
+        for label, k in _fidelity_rows(fid):
+            lines.append(f"| {label} | {_fmt(k.get('r2'), digits=3)} | {_fmt(k.get('mae'), digits=3)} | {k.get('n')} |")
         if fid.get("worst_locations"):
             lines += ["", "Largest mean absolute errors: " + ", ".join(f"`{w['location']}` {w['mae']:.2f}" for w in fid["worst_locations"])]
         if report.get("model_reward") == "durations" and report.get("model_value_per_agent") is not None:
@@ -122,13 +123,37 @@ def markdown(report: dict) -> str:
                           f"the same reward of SUMO's counts under dedp: {_fmt(report['policies'].get('dedp', {}).get('reward'), digits=2)}."]
     else:
         lines.append(fid.get("note", "not computed"))
+    d = fid.get("delay_s") or {}
+    if d.get("model") is not None or d.get("sumo") is not None:
+        lines += ["", f"Mean delay per vehicle (timeLoss + departDelay, docs/model.md): {_fmt(d.get('model'))} s predicted by "
+                      f"the model, {_fmt(d.get('sumo'))} s measured in SUMO under dedp."]
     if report.get("failed"):
         lines += ["", "## Failed runs", "", "| policy | seed | reason |", "|---|---|---|"]
         for f in report["failed"]:
             lines.append(f"| {f['policy']} | {f['seed'] if f['seed'] is not None else '-'} | {f['reason']} |")
     lines += ["", "Plots: `distribution.png` (vehicles at each activity and on roads over the day), "
-                  "`fidelity.png` (predicted vs measured counts), `comparison.png` (policies with 95 % intervals)."]
+                  "`fidelity.png` (predicted vs measured counts: road links, all locations), `comparison.png` (policies with 95 % intervals)."]
     return "\n".join(lines) + "\n"
+
+
+#: the fidelity's rows, headline first: facilities' cumulative counts make the overall
+#: R^2 look near-perfect whatever the roads do
+FIDELITY_ROWS = (("link", "road links"), (None, "all locations"), ("facility", "facilities"))
+
+
+def _fidelity_rows(fid: dict) -> list[tuple[str, dict]]:
+    rows = [(label, fid if key is None else fid.get(key)) for key, label in FIDELITY_ROWS]
+    return [(label, f) for label, f in rows if f and f.get("n")]
+
+
+def fidelity_line(fid: dict) -> str | None:
+    """validate's one-line summary of the fidelity: the road links' R^2 first, and the
+    model's mean delay per vehicle against SUMO's."""
+    parts = [f"{label} R^2 {_fmt(f.get('r2'), digits=3)}, MAE {_fmt(f.get('mae'), digits=3)}" for label, f in _fidelity_rows(fid)]
+    d = fid.get("delay_s") or {}
+    if d.get("model") is not None and d.get("sumo") is not None:
+        parts.append(f"delay per vehicle: model {d['model']:.1f} s, SUMO {d['sumo']:.1f} s")
+    return "fidelity: " + "; ".join(parts) if parts else None
 
 
 def write_json(path: Path, doc: dict) -> None:
@@ -164,20 +189,28 @@ def plot_distribution(path: Path, times: np.ndarray, series: Mapping[str, Mappin
 
 
 def plot_fidelity(path: Path, predicted: np.ndarray, measured: np.ndarray, kinds: Sequence[str], fid: dict) -> None:
+    """Predicted against measured counts: the road links in their own panel and scale
+    (the headline), all locations by kind beside them."""
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(4.8, 4.5))
+    fig, axes = plt.subplots(1, 2, figsize=(9.6, 4.5))
     kinds = np.asarray(kinds)
-    for j, kind in enumerate(sorted(set(kinds))):
-        sel = kinds == kind
-        ax.scatter(predicted[:, sel].ravel(), measured[:, sel].ravel(), s=3, alpha=0.3, color=f"C{j}", label=kind)
-    hi = float(np.nanmax([np.nanmax(predicted), np.nanmax(measured), 1.0]))
-    ax.plot([0, hi], [0, hi], color="k", lw=0.8)
-    r2 = fid.get("r2")
-    ax.set_title(f"R^2 = {r2:.3f}, MAE = {fid.get('mae', float('nan')):.3f}" if r2 is not None else "fidelity")
-    ax.set_xlabel("model prediction (individuals)")
-    ax.set_ylabel("SUMO measured x sample factor")
-    ax.legend(fontsize=7)
-    ax.grid(alpha=0.3)
+    order = sorted(set(kinds))
+    panels = ((axes[0], kinds == "link", fid.get("link") or {}, "road links"), (axes[1], np.ones(len(kinds), bool), fid, "all locations"))
+    for ax, cols, f, label in panels:
+        for j, kind in enumerate(order):
+            sel = cols & (kinds == kind)
+            if sel.any():
+                ax.scatter(predicted[:, sel].ravel(), measured[:, sel].ravel(), s=3, alpha=0.3, color=f"C{j}", label=kind)
+        if cols.any():
+            hi = float(np.nanmax([np.nanmax(predicted[:, cols]), np.nanmax(measured[:, cols]), 1e-9]))
+            ax.plot([0, hi], [0, hi], color="k", lw=0.8)
+            ax.legend(fontsize=7)
+        r2 = f.get("r2")
+        ax.set_title(f"{label}: R^2 = {r2:.3f}, MAE = {f.get('mae', float('nan')):.3f}" if r2 is not None else f"{label}: no R^2",
+                     fontsize=9)
+        ax.set_xlabel("model prediction (individuals)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("SUMO measured x sample factor")
     save_png(fig, path)
 
 

@@ -1,0 +1,106 @@
+"""The model's mean delay per vehicle (dedp_sumo.model.delay), against answers by hand,
+and ``optimize --epochs 0``: the scenario as given, with its value and predicted delay."""
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from dedp_sumo.model.build import build_model
+from dedp_sumo.model.core import Scoring, TimeGrid
+from dedp_sumo.model.delay import predicted_delay
+from dedp_sumo.model.io import save_model
+from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
+from dedp_sumo.optim.export import policy_tables
+from models import link, trips
+
+
+def one_link(n, cap, *, length=100.0, speed=10.0, storage=1000.0, steps=200):
+    """n trips, all planned at 0 s, origin -> link a -> destination; 1 s steps."""
+    return build_model(name="one", source_format="test", source_files=["one"], links=[link("a", length, speed, cap, storage=storage)],
+                       movements=[], plans=trips(n, ["a"]), signals=[], time=TimeGrid(0.0, 1.0, steps), scoring=Scoring())
+
+
+def model_delay(m):
+    opt = EPOptimizer(m, OptimizeConfig(controls=("departures",), epochs=0))
+    traj = opt.evaluate()
+    tables = policy_tables(opt, traj)
+    counts = opt.cm.to_model_order(traj.mean.T).T.cpu().numpy()
+    return predicted_delay(m, counts, tables["planned_curve"], tables["departure_curve"])
+
+
+def _columns(m):
+    ix = m.location_index()
+    return ix["link:a"], next(i for i, l in enumerate(m.locations) if l.activity == "origin"), \
+        next(i for i, l in enumerate(m.locations) if l.activity == "destination")
+
+
+@pytest.mark.parametrize("where", ["facility", "link"])
+def test_a_queue_counts_the_same_delay_where_it_waits(where):
+    """4 vehicles due at 0 s through a link that passes one per 1 s step and takes one
+    step at free flow: by hand they leave 0, 1, 2, 3 steps late, 1.5 s each on average,
+    whether they queue at their origin (the link receives one per step) or on the link."""
+    m = one_link(4, 1.0, length=10.0, steps=8)
+    a, o, d = _columns(m)
+    counts = np.zeros((9, len(m.locations)))
+    if where == "facility":
+        counts[:, o] = [4, 3, 2, 1, 0, 0, 0, 0, 0]
+        counts[:, a] = [0, 1, 1, 1, 1, 0, 0, 0, 0]
+        departed = [1, 2, 3, 4, 4, 4, 4, 4]
+    else:
+        counts[:, o] = [4, 0, 0, 0, 0, 0, 0, 0, 0]
+        counts[:, a] = [0, 4, 3, 2, 1, 0, 0, 0, 0]
+        departed = [4] * 8
+    counts[:, d] = 4 - counts[:, o] - counts[:, a]
+    planned = np.full((1, 8), 4.0)
+    r = predicted_delay(m, counts, planned, np.array([departed], float))
+    assert r["delay_s"] == pytest.approx(1.5)
+    assert r["free_flow_s"] == pytest.approx(1.0) and r["vehicles"] == 4
+    assert r["backlog_s"] == pytest.approx(1.5 if where == "facility" else 0.0)
+    # in vehicles: at sample factor 0.25 each individual is 4 vehicles, and the mean is the same
+    r4 = predicted_delay(replace(m, sample_factor=0.25), counts, planned, np.array([departed], float))
+    assert r4["delay_s"] == pytest.approx(1.5) and r4["vehicles"] == 16
+
+
+def test_one_free_link():
+    """No congestion: a vehicle leaves a link with probability p = 1 - exp(-dt / ff) per
+    step, so it stays 1 / p steps on average: 10.508 s on a 10 s link at 1 s steps, a
+    delay of 0.508 s against SUMO's free flow, and no backlog."""
+    r = model_delay(one_link(10, 100.0))
+    by_hand = 1.0 / (1.0 - math.exp(-0.1)) - 10.0
+    assert r["delay_s"] == pytest.approx(by_hand, rel=1e-4)
+    assert r["free_flow_s"] == pytest.approx(10.0, rel=1e-6) and abs(r["backlog_s"]) < 1e-9
+
+
+def test_a_bottleneck():
+    """20 vehicles due at 0 s onto a link of 0.5 veh/s: the fluid queue lets the k-th
+    in at 2k s, 19 s late on average.  The model's counts are random, so a link sometimes
+    sends less than its capacity and its queue drains more slowly: at least the fluid
+    delay, and the queue waits mostly at the origin (the link receives 0.5 per step)."""
+    r = model_delay(one_link(20, 0.5, length=10.0))
+    assert 19.0 <= r["delay_s"] <= 1.5 * 19.0
+    assert r["backlog_s"] >= 0.5 * r["delay_s"]
+
+
+def test_optimize_epochs_0_evaluates_the_scenario_as_given(tmp_path, capsys):
+    """The initial policy's value and predicted delay in run.json, and the usual files,
+    through the fallback's path (the default)."""
+    from conftest import run_cli
+
+    m = one_link(10, 100.0)
+    save_model(m, tmp_path / "one.json")
+    rc, out, err = run_cli(["optimize", tmp_path / "one.json", "--epochs", "0", "--no-progress", "-o", tmp_path / "run"], capsys)
+    assert rc == 0, err
+    doc = json.loads((tmp_path / "run" / "run.json").read_text())
+    v0 = float(EPOptimizer(m, OptimizeConfig()).evaluate().value)
+    assert doc["epochs"] == 0 and doc["value"] == pytest.approx(v0, rel=1e-6)
+    assert doc["value_per_agent"] == pytest.approx(v0 / 10, rel=1e-6)
+    assert f"0 epochs, value of the initial policy {v0:.3f}" in out and "nan" not in out.lower()
+    assert doc["predicted_delay"]["delay_s"] == pytest.approx(model_delay(m)["delay_s"], rel=1e-6)
+    rows = list(csv.reader(open(tmp_path / "run" / "prediction.csv")))
+    assert len(rows) == m.time.steps + 2 and rows[0][0] == "time_s"
+    assert {"policy.pt", "training.csv", "prediction.csv", "training.png"} <= set(doc["outputs"])
