@@ -10,7 +10,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from dedp_sumo.model.build import build_model
+from dedp_sumo.model.build import RawMovement, build_model
 from dedp_sumo.model.core import Scoring, TimeGrid
 from dedp_sumo.model.delay import predicted_delay
 from dedp_sumo.model.io import save_model
@@ -64,6 +64,21 @@ def test_a_queue_counts_the_same_delay_where_it_waits(where):
     # in vehicles: at sample factor 0.25 each individual is 4 vehicles, and the mean is the same
     r4 = predicted_delay(replace(m, sample_factor=0.25), counts, planned, np.array([departed], float))
     assert r4["delay_s"] == pytest.approx(1.5) and r4["vehicles"] == 16
+
+
+def test_the_free_flow_time_is_the_replayed_routes():
+    """Legs the replay sends another way count that route's free-flow time: 5 + 40 + 5 s
+    by r1, 5 + 80 + 5 s by r2, 70 s on average with half of them on each."""
+    links = [link("in", 100, 20, 10.0), link("r1", 400, 10, 10.0), link("r2", 800, 10, 10.0), link("out", 100, 20, 10.0)]
+    mv = [RawMovement("in", "r1"), RawMovement("in", "r2"), RawMovement("r1", "out"), RawMovement("r2", "out")]
+    m = build_model(name="two", source_format="test", source_files=["two"], links=links, movements=mv,
+                    plans=trips(4, ["in", "r1", "out"]), signals=[], time=TimeGrid(0.0, 10.0, 4), scoring=Scoring())
+    ix = m.location_index()
+    by_r2 = [ix["link:in"], ix["link:r2"], ix["link:out"]]
+    counts, departed = np.zeros((5, len(m.locations))), np.full((1, 4), 4.0)
+    assert predicted_delay(m, counts, departed, departed)["free_flow_s"] == pytest.approx(50.0)
+    r = predicted_delay(m, counts, departed, departed, routes={(0, 0): by_r2, (1, 0): by_r2})
+    assert r["free_flow_s"] == pytest.approx(70.0)
 
 
 def test_one_free_link():

@@ -206,7 +206,8 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     doc = {"epochs": opt.epoch_index, "value": value, "value_per_agent": value / opt.population,
            "reward": opt.reward, "config": asdict(opt.config), "engine": asdict(opt.engine_options), "outputs": written,
            # what validate sets against SUMO's delay of the replayed dedp policy
-           "predicted_delay": predicted_delay(model, counts, tables["planned_curve"], tables["departure_curve"])}
+           "predicted_delay": predicted_delay(model, counts, tables["planned_curve"], tables["departure_curve"],
+                                              _replayed_routes(opt, tables, decision))}
     if opt.ep_refreshes:
         doc["ep_sweeps"] = opt.ep_refreshes  # per message refresh: the sweeps EP ran to converge
     if decision is not None:
@@ -218,6 +219,18 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
         doc["cycle_search"] = opt.cycle_search
     rd.write_meta(doc, Path(model_file), bundle=bundle_model)
     return tuple(written)
+
+
+def _replayed_routes(opt, tables: dict, decision) -> dict | None:
+    """The routes the route file gives the legs where the run learned them (None: every
+    leg drives the demand's own), as :func:`_write_sumo_files` writes them."""
+    fallen = decision.fallen_back if decision is not None else ()
+    if "routes" not in opt.config.controls or "routes" in fallen or not opt.model.diverges or not opt.model.agents:
+        return None
+    from dedp_sumo.replay.sumo_outputs import learned_trips
+
+    departures = "departures" in opt.config.controls and "departures" not in fallen
+    return learned_trips(opt.model, tables, departures=departures)[1]
 
 
 def _own_tables(opt, tables, fallen):

@@ -9,7 +9,7 @@ which the replay departs by, and ``departure_curve``):
 * on road: ``dt`` times the counts on road links at the time points 1..H (a vehicle that
   enters a link in one step and leaves it in the next was on it one step);
 * free flow: per departure control, the departures the model made times the mean
-  free-flow time of the routes of the legs planned there;
+  free-flow time of the routes the replay drives for the legs planned there;
 * backlog: ``dt`` times, per step and control, ``min(planned - departed, present)``: who
   is due to have left and still waits at the facility (SUMO's departDelay; one due but
   not back yet is on the road, and counts there).
@@ -20,16 +20,21 @@ individuals (1/f vehicles each), so their ratio is the mean per SUMO vehicle.
 """
 from __future__ import annotations
 
+from typing import Mapping, Sequence
+
 import numpy as np
 
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.schedule import leg_free_flow_s, planned_legs
 
 
-def predicted_delay(model: Model, counts: np.ndarray, planned: np.ndarray | None, departed: np.ndarray) -> dict:
+def predicted_delay(model: Model, counts: np.ndarray, planned: np.ndarray | None, departed: np.ndarray,
+                    routes: Mapping[tuple[int, int], Sequence[int]] | None = None) -> dict:
     """``counts`` [H+1, M] in model order; ``planned`` and ``departed`` [D, H] (planned
-    None: the replay departs as the model did, no backlog).  Returns the mean delay per
-    vehicle (``delay_s``), its three terms per vehicle, and the SUMO vehicles."""
+    None: the replay departs as the model did, no backlog); ``routes``: the route the
+    replay drives for a leg (agent, leg), where it is not the demand's own.  Returns the
+    mean delay per vehicle (``delay_s``), its three terms per vehicle, and the SUMO vehicles."""
+    routes = routes or {}
     tg = model.time
     dt, H = tg.step_s, tg.steps
     counts = np.asarray(counts, dtype=float)
@@ -41,7 +46,7 @@ def predicted_delay(model: Model, counts: np.ndarray, planned: np.ndarray | None
         inside = [(a, i) for _, dep, a, i in legs if dep < tg.end_s]  # as the policy's curve counts them
         vehicles += sum(1 for _, i in inside if i == 0)
         if inside and H:
-            ff = np.mean([leg_free_flow_s(model, model.agents[a].legs[i].route) for a, i in inside])
+            ff = np.mean([leg_free_flow_s(model, routes.get((a, i), model.agents[a].legs[i].route)) for a, i in inside])
             free_flow += float(departed[c, -1]) * float(ff)
     present = counts[1:, [d.facility for d in model.departures]].T  # [D, H]
     backlog = dt * float(np.minimum(np.clip(planned - departed, 0.0, None), present).sum()) if H else 0.0
