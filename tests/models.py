@@ -100,6 +100,23 @@ def competing_signal_model(n_a=2, n_b=2, steps=30):
                        scoring=Scoring())
 
 
+def shared_lane_model(n_s=20, n_r=10, n_b=15, steps=40, step_s=5.0, cap=0.6):
+    """a (two lanes) -> {c straight on both lanes, r right from lane 0} and b -> c through
+    one signal: a's moves share its lanes (lane 0 by their turning shares), b has its own."""
+    links = [link("a", 100, 10, cap, lanes=2.0, storage=1000), link("b", 100, 10, cap / 2, storage=1000),
+             link("c", 100, 10, 10.0, storage=1000), link("r", 100, 10, 10.0, storage=1000)]
+    phases = (SignalPhase("GGr", 30, 5, 55), SignalPhase("yyr", 3, 3, 3), SignalPhase("rrG", 30, 5, 55), SignalPhase("rry", 3, 3, 3))
+    sp = SignalPlan("J", "0", 0.0, phases, links=(("a", "c", 0, 0), ("a", "r", 0, 0), ("b", "c", 0, 0)))
+    mv = [RawMovement("a", "c", signal=0, phases=(0,), lanes=(0, 1)), RawMovement("a", "r", signal=0, phases=(0,), lanes=(0,)),
+          RawMovement("b", "c", signal=0, phases=(2,), lanes=(0,))]
+    plans = trips(n_s, ["a", "c"]) + [RawPlan(f"r{i}", (RawActivity("origin", "a", end_s=0.0), RawActivity("destination", "r")),
+                                                (RawLeg("car", 0.0, ("a", "r")),)) for i in range(n_r)]
+    plans += [RawPlan(f"w{i}", (RawActivity("origin", "b", end_s=0.0), RawActivity("destination", "c")),
+                      (RawLeg("car", 0.0, ("b", "c")),)) for i in range(n_b)]
+    return build_model(name="shared_lane", source_format="test", source_files=["shared_lane"], links=links, movements=mv,
+                       plans=plans, signals=[sp], time=TimeGrid(0.0, step_s, steps), scoring=Scoring())
+
+
 def congested_exit_model(n_agents=3, steps=30):
     """o -> a -> b -> d: the origin's departures are held back by a, which stores 1
     vehicle and drains 0.3 veh/s."""

@@ -115,21 +115,21 @@ def test_short_serial_links_share_cells():
     assert np.allclose(c.spread(np.array([1.0, 2.0, 0.0, 0.0])), [1.4, 1.6, 0.0, 0.0])
 
 
-def test_arrivals_inside_a_chain_leave_from_their_links_cell():
-    """Half the traffic on a leaves at a's end, half goes on to b: the arrival leaves
-    from the cell where a ends with half of what passes it."""
+def test_arrivals_and_departures_end_a_chain():
+    """Half the traffic on a arrives at a's end, half goes on to b: a cell's shares are
+    fixed, so a and b stay two chains (one cell would send departures onto b straight
+    back to the arrival)."""
     base = chain_model(n_agents=4, steps=40, step_s=2.0, length=10.0, speed=1.0)
     fac = [i for i, l in enumerate(base.locations) if not l.is_link]
-    # a second destination at a's end, taken by half the agents
     m = replace(base, road_cells=True, locations=base.locations + (replace(base.locations[fac[1]], id="fac:mid@a", source_id="a"),),
                 events=tuple(replace(e, split=0.5) if e.kind == "move" else e for e in base.events)
                 + (Event(0, len(base.locations), "arrive", split=0.5),))
+    assert chains(m) == [[0], [1]]
     c = with_cells(m)
     mid = next(e for e in c.model.events if e.dst == len(base.locations))
     assert mid.src == 0 and mid.split == 0.5  # a's own index: the last cell of a
-    cont = [e for e in c.model.events if e.src == 0 and e.kind == "move"]
-    assert len(cont) == 1 and cont[0].split == 0.5
-    assert chains(m) == [[0, 1]]
+    dep = replace(base, road_cells=True, events=base.events + (Event(fac[0], 1, "depart", split=1.0),))
+    assert chains(dep) == [[0], [1]]
 
 
 def test_a_platoon_crosses_in_its_free_flow_time():
@@ -199,3 +199,18 @@ def test_import_network_marks_the_road_model(tmp_path, capsys):
     with pytest.raises(ValueError, match="with_cells"):
         compile_model(m)
     assert len(with_cells(m).model.locations) == 128
+
+
+def test_sumo_import_reads_the_vehicles_speed_deviation(tmp_path):
+    from conftest import REPO
+
+    from dedp_sumo.commands.import_network import import_network
+
+    grid = REPO / "networks" / "grid"
+    trips = [l for l in (grid / "grid.rou.xml").read_text().splitlines() if "<trip " in l][:40]
+    half = len(trips) // 2
+    body = [t.replace("<trip ", '<trip type="calm" ') for t in trips[:half]] + trips[half:]
+    rou = tmp_path / "demand with spaces.rou.xml"
+    rou.write_text('<routes>\n  <vType id="calm" speedFactor="normc(1,0.02,0.2,2)"/>\n' + "\n".join(body) + "\n</routes>\n")
+    m = import_network(grid / "grid.net.xml", tmp_path / "m.json.gz", routes=[rou], step_s=10.0)
+    assert m.speed_dev == pytest.approx((0.02 + 0.1) / 2)  # undeclared: SUMO's passenger default

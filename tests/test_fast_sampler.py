@@ -29,7 +29,7 @@ from dedp_sumo.simulate.fast_kernels import rates_row, rates_workspace
 from dedp_sumo.simulate.fast_model import flat_model
 from dedp_sumo.simulate.sampler import BatchedTablePolicy, Sampler, sample_trajectories
 
-from models import chain_model, parallel_routes_model, signal_model
+from models import chain_model, parallel_routes_model, shared_lane_model, signal_model
 from test_exact_oracle import congested_model, diverge_model, setup
 
 pytestmark = pytest.mark.skipif(not fast_model.AVAILABLE, reason="numba is not installed")
@@ -299,6 +299,7 @@ def _task_rows(task, runs=8, steps=20, seed=0, spread=1.0):
 
 TASKS = {
     "signal": lambda: signal_model(n_a=30, n_b=15, steps=40),
+    "shared_lane": lambda: shared_lane_model(),
     "parallel": lambda: parallel_routes_model(n_agents=40, steps=40),
     "congested": congested_model,
 }

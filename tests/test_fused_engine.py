@@ -50,6 +50,7 @@ MODELS = {
     "bottleneck": M.bottleneck_model,
     "merge": M.merge_model,
     "competing_signal": M.competing_signal_model,
+    "shared_lane": M.shared_lane_model,
     "congested_exit": M.congested_exit_model,
     "diverge": M.diverge_model,
     "congested_binomial": congested_binomial,
@@ -135,7 +136,7 @@ def _forward_errors(tr, tf):
 
 
 CASES = [(name, False, False) for name in sorted(MODELS)] + [
-    ("signal", True, False), ("competing_signal", True, False), ("acc_signal", True, False),
+    ("signal", True, False), ("competing_signal", True, False), ("acc_signal", True, False), ("shared_lane", True, False),
     ("signal", False, True), ("signal", True, True), ("parallel", False, True), ("congested_binomial", False, True)]
 
 

@@ -64,7 +64,7 @@ from xml.etree.ElementTree import Element
 from dedp_sumo import clock
 from dedp_sumo.errors import ConfigError, DemandError, InputError, NetworkImportError, SignalProgramError
 from dedp_sumo.importers.safexml import is_file, iter_elements
-from dedp_sumo.model.build import RawActivity, RawLeg, RawMovement, RawPlan, build_model, check_sample_factor
+from dedp_sumo.model.build import DEFAULT_SPEED_DEV, RawActivity, RawLeg, RawMovement, RawPlan, build_model, check_sample_factor
 from dedp_sumo.model.core import VEHICLE_SPACE_M, Location, Model, Scoring, SignalPhase, SignalPlan, TimeGrid
 from dedp_sumo.model.paths import path_to, shortest_paths
 
@@ -477,7 +477,7 @@ def _movements(net: _SumoNet, kept: set[str], signals: list[SignalPlan], sig_ind
                 sig = sig_index[tl]
                 idx = {c[5] for c in usable if c[4] == tl and c[5] >= 0}
                 phases = tuple(k for k, p in enumerate(signals[sig].phases) if any(p.state[i] in "Gg" for i in idx if i < len(p.state)))
-            out.append(RawMovement(fe, te, signal=sig, phases=phases, via=via))
+            out.append(RawMovement(fe, te, signal=sig, phases=phases, via=via, lanes=tuple(sorted({c[2] for c in usable}))))
     return out
 
 
@@ -557,6 +557,7 @@ class _DemandReader:
         self.end = end
         self.routes: dict[str, tuple[str, ...]] = {}
         self.vtype_class: dict[str, str] = {}
+        self.vtype_dev: dict[str, float] = {}  # declared speedDev (or a normal speedFactor's)
         self.stops: dict[str, str] = {}  # stopping place id -> edge id
         self.pending: list[_Pending] = []
         self.skipped = 0
@@ -601,7 +602,23 @@ class _DemandReader:
     def _vtype(self, el: Element) -> str:
         vc = el.get("vClass", "passenger")
         self.vtype_class[el.get("id", "")] = vc
+        dev = el.get("speedDev")
+        sf = el.get("speedFactor", "")
+        if dev is None and sf.startswith(("norm(", "normc(")):
+            parts = sf[sf.index("(") + 1:].rstrip(")").split(",")
+            dev = parts[1] if len(parts) > 1 else None
+        try:
+            if dev is not None and math.isfinite(float(dev)) and float(dev) >= 0:
+                self.vtype_dev[el.get("id", "")] = float(dev)
+        except ValueError:
+            pass  # SUMO itself reports a malformed speedDev when it loads the file
         return vc
+
+    def speed_dev(self) -> float:
+        """The vehicles' mean speedDev (SUMO's passenger default where undeclared)."""
+        if not self.pending:
+            return DEFAULT_SPEED_DEV
+        return round(math.fsum(self.vtype_dev.get(p.vtype, DEFAULT_SPEED_DEV) for p in self.pending) / len(self.pending), 9)
 
     def _ctx(self, path: Path, tag: str, id_: str) -> str:
         return f"{path} <{tag} id='{id_}'>"
@@ -957,6 +974,7 @@ def import_sumo(
         scoring=Scoring(),
         origin=", ".join(demand_files),
         sample_factor=sample_factor,
+        speed_dev=reader.speed_dev(),
         sumo_config=str(sc.config.resolve()) if sc.config else "",
         route_choice=route_choice,
     )

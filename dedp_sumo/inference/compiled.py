@@ -83,6 +83,9 @@ class CompiledModel:
     # event -> phase incidence (COO): event e is green during phase p
     ev_phase_e: torch.Tensor
     ev_phase_p: torch.Tensor
+    #: [E] vehicles per step a signalised move discharges in a whole cycle of green: its
+    #: share of its link's lanes (lane_shares) times the link's capacity
+    sig_cap: torch.Tensor
     device: torch.device
     dtype: torch.dtype
 
@@ -114,6 +117,34 @@ def support_sizes(model: Model) -> np.ndarray:
         else:
             K[i] = max(1, int(users[i]))
     return K
+
+
+#: the least share of a shared lane's flow a move gets by its turning share (so that a
+#: move the scenario's demand does not use still discharges when a policy sends traffic)
+MIN_LANE_SHARE = 0.05
+
+
+def lane_shares(model: Model) -> np.ndarray:
+    """``[E]``: each move's share of its source link's saturation flow at a signal.
+
+    Movements that share an approach's lanes share their flow (the HCM's lane groups):
+    a lane's flow goes to the moves it serves by their turning shares (at least
+    MIN_LANE_SHARE each), and a move gets its lanes' parts over the link's lanes.  A
+    move with lanes of its own (a turn pocket) gets their whole flow.  Where the lanes
+    are not known (MATSim, older model files) a move gets the link's whole flow."""
+    share = np.ones(len(model.events))
+    by_src: dict[int, list[int]] = {}
+    for i, e in enumerate(model.events):
+        if e.lanes:
+            by_src.setdefault(e.src, []).append(i)
+    for src, evs in by_src.items():
+        lanes = sorted({ln for i in evs for ln in model.events[i].lanes})
+        n = max(len(lanes), int(round(model.locations[src].lanes)) or 1)
+        w = {i: max(model.events[i].split, MIN_LANE_SHARE) for i in evs}
+        on = {ln: sum(w[i] for i in evs if ln in model.events[i].lanes) for ln in lanes}
+        for i in evs:
+            share[i] = sum(w[i] / on[ln] for ln in model.events[i].lanes) / n
+    return share
 
 
 #: facilities with this many states or more use the binomial family (see compile_model)
@@ -239,6 +270,7 @@ def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.
                     ev_p.append(phase_flat[(e.signal, pi)])
     sig_event = np.zeros(len(ev), dtype=bool)
     sig_event[ev_e] = True
+    sig_cap = lane_shares(model) * np.array([cap[s] for s in src]) if len(ev) else np.zeros(0)
     f = lambda a, dt_=dtype: torch.as_tensor(np.asarray(a), dtype=dt_, device=dev)
     i64 = lambda a: torch.as_tensor(np.asarray(a, dtype=np.int64), device=dev)
     return CompiledModel(
@@ -249,5 +281,6 @@ def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.
         signal_event=torch.as_tensor(sig_event, device=dev), x0=f(x0), reward=f(w),
         n_departures=len(model.departures), n_diverges=len(model.diverges),
         phase_signal=i64(ph_sig), phase_min=f(ph_min), phase_max=f(ph_max), phase_default=f(ph_def),
-        signal_green=f(sig_green), ev_phase_e=i64(ev_e), ev_phase_p=i64(ev_p), device=dev, dtype=dtype,
+        signal_green=f(sig_green), ev_phase_e=i64(ev_e), ev_phase_p=i64(ev_p), sig_cap=f(np.minimum(sig_cap, 1e12)),
+        device=dev, dtype=dtype,
     )

@@ -138,7 +138,7 @@ class FusedEngine:
             M=M, E=E, P=P, D=D, NS=self.NS, SL=SL, has_g=has_g, planned=False,
             loc_off=loc_off, loc_S=loc_S, loc_K=_np(cm.K, np.int64), loc_fam=loc_fam, loc_G=loc_G, loc_goff=loc_goff,
             is_link=is_link, p_ff=_np(cm.p_ff), capc=_np(cm.cap_step.clamp(max=1e12)), linkrow=_np(ix.link_row, np.int64),
-            dep_of_loc=dep_of_loc, ev_src=src, ev_dst=dst, ev_sig=sig, ev_doff=ev_doff[:-1].copy(),
+            dep_of_loc=dep_of_loc, ev_src=src, ev_dst=dst, ev_sig=sig, ev_cap=_np(cm.sig_cap), ev_doff=ev_doff[:-1].copy(),
             ev_roff=ev_roff[:-1].copy(), ev_nc=ev_nc, ph_e=_np(cm.ev_phase_e, np.int64), ph_p=_np(cm.ev_phase_p, np.int64),
             link_loc=_np(ix.link_rows, np.int64), recv=_np(ix.receive_links).reshape(L, SL), link_cap=_np(ix.link_cap),
             link_stor=_np(ix.link_storage), dep_pos=_np(engine.dep_pos, np.int64), dep_ev=_np(engine.dep_events, np.int64),

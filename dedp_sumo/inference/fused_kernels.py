@@ -38,7 +38,7 @@ Static = namedtuple("Static", [
     # per location (flat order)
     "loc_off", "loc_S", "loc_K", "loc_fam", "loc_G", "loc_goff", "is_link", "p_ff", "capc", "linkrow", "dep_of_loc",
     # per event
-    "ev_src", "ev_dst", "ev_sig", "ev_doff", "ev_roff", "ev_nc",
+    "ev_src", "ev_dst", "ev_sig", "ev_cap", "ev_doff", "ev_roff", "ev_nc",
     # signal incidence
     "ph_e", "ph_p",
     # links' acceptance: location, receiving R(y) [L, SL], capacity, storage
@@ -167,7 +167,7 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
             w.dem[e] = split[e] * w.pdep[i] * mean_t[i]
             continue
         o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
-        capv = w.gE[e] * st.capc[i] if (st.has_g and st.ev_sig[e]) else 0.0
+        capv = w.gE[e] * st.ev_cap[e] if (st.has_g and st.ev_sig[e]) else 0.0
         s = 0.0
         for k in range(S):
             x = split[e] * _sending(st.is_link[i], st.p_ff[i], st.capc[i], k, w.pdep[i])
@@ -649,7 +649,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
         i = st.ev_src[e]
         S, doff = st.loc_S[i], st.ev_doff[e]
         sig_ev = st.has_g and st.ev_sig[e]
-        capv = w.gE[e] * st.capc[i] if sig_ev else 0.0
+        capv = w.gE[e] * st.ev_cap[e] if sig_ev else 0.0
         gsp, gcap = 0.0, 0.0
         link = st.is_link[i]
         for k in range(S):
@@ -672,7 +672,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
                 w.g_pdep[i] += graw * split[e] * k
         g_split[e] += gsp
         if sig_ev:
-            w.g_gE[e] += gcap * st.capc[i]
+            w.g_gE[e] += gcap * st.ev_cap[e]
     if st.has_g:
         for q in range(len(st.ph_e)):
             e = st.ph_e[q]

@@ -8,7 +8,8 @@ location and stays a proper distribution by construction:
   expectation (free-flow exit probability, capped by capacity); a facility sends
   ``k p`` with its departure probability ``p = 1 - exp(-c dt)`` (rate ``c``);
 * **event demand**: ``d_v = s_v E[sigma(X_src)]`` with the split ``s_v``; for a
-  signalized movement ``E[min(s_v sigma(X_src), g_v Q dt)]`` with the green share ``g_v``;
+  signalized movement ``E[min(s_v sigma(X_src), g_v l_v Q dt)]`` with the green share
+  ``g_v`` and the movement's share ``l_v`` of the link's lanes (``compiled.lane_shares``);
 * **receiving (spillback)**: a link with ``y`` vehicles accepts at most
   ``R(y) = min(Q dt, N - y)``; a movement's demand is scaled by
   ``E[min(1, R(Y) / D)]`` with the total demand ``D`` on the link, conditioned on the
@@ -239,7 +240,7 @@ def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, d
         k = torch.arange(b.size, device=dev, dtype=dt)
         d = ctrl.split[ev][:, None] * _sending(cm, b, k, p_dep)[loc]  # [e, S] demand given own count
         if g is not None:
-            capv = (g[ev] * cm.cap_step[cm.src[ev]].clamp(max=1e12))[:, None]
+            capv = (g[ev] * cm.sig_cap[ev])[:, None]
             d = torch.where(sg[:, None], torch.minimum(d, capv), d)
         tabs.append(d)
         qd = q if tilts is None else q * tilts[len(tabs) - 1][0]  # the sender as "can send one"

@@ -32,6 +32,11 @@ ROUTE_CHOICES = ("destination", "any")
 MANY_DESTINATIONS = -1
 
 
+#: SUMO's speedDev of a passenger car, which validate's replays drive (MATSim scenarios
+#: included): the spread of the vehicles' desired speeds around the limit
+DEFAULT_SPEED_DEV = 0.1
+
+
 @dataclass(frozen=True)
 class RawMovement:
     """A permitted link-to-link move (SUMO connection or MATSim node turn)."""
@@ -41,6 +46,7 @@ class RawMovement:
     signal: int = -1
     phases: tuple[int, ...] = ()
     via: str = ""
+    lanes: tuple[int, ...] = ()  # the from link's lanes that serve it (SUMO connections)
 
 
 @dataclass(frozen=True)
@@ -93,6 +99,7 @@ def build_model(
     scoring: Scoring,
     origin: str = "",
     sample_factor: float = 1.0,
+    speed_dev: float = DEFAULT_SPEED_DEV,
     sumo_config: str = "",
     allow_empty_demand: bool = False,
     route_choice: str = "destination",
@@ -187,7 +194,7 @@ def build_model(
         out_total[u] += n
     for a in sorted(succ):
         for b, mv in succ[a].items():
-            events.append(Event(a, b, "move", 0.0, signal=mv.signal, phases=mv.phases, via=mv.via))
+            events.append(Event(a, b, "move", 0.0, signal=mv.signal, phases=mv.phases, via=mv.via, lanes=mv.lanes))
     depart_pairs = set()
     for (u, v) in sorted(transitions):
         if locations[u].kind == "facility" and locations[v].kind == "link":
@@ -224,6 +231,7 @@ def build_model(
         time=time,
         scoring=scoring,
         sample_factor=sample_factor,
+        speed_dev=speed_dev,
         sumo_config=sumo_config,
     )
 

@@ -1,8 +1,9 @@
 """Road links as chains of cells: the model the inference runs on.
 
-Serial links between decision points (a link whose only onward move is into a link
-that nothing else enters, with no signal and no controlled split between them) form a
-*chain*, as the DEDP authors grouped Berlin's OSM links.  A chain whose free-flow time
+Serial links between decision points (a link whose only way on, arrivals included,
+is a move into a link that nothing else enters, departures included, with no signal
+and no controlled split between them) form a *chain*, as the DEDP authors grouped
+Berlin's OSM links.  A chain whose free-flow time
 spans ``n >= 1`` steps becomes ``n`` cells in series, each one step of travel long,
 with its share of the chain's storage and the least flow capacity of the links it
 covers (the cell transmission model's discretisation).  A cell's vehicles leave within
@@ -11,8 +12,7 @@ chain's free-flow time and a platoon keeps its shape, where one memoryless locat
 link spreads its travel times geometrically and charges a whole step for every link,
 however short.
 
-Departures onto a link of a chain enter the cell where that link starts; arrivals
-leave from the cell where it ends, with the link's share of the through traffic.
+Departures onto a chain enter its first cell; arrivals leave from its last.
 
 Indices stay those of the user's model: a link's own index is the last cell it covers
 (a chain's last link: the chain's last cell, which keeps the outgoing turns, diverges
@@ -116,14 +116,15 @@ def chains(model: Model) -> list[list[int]]:
     every link is in exactly one (most in a chain of one)."""
     ins, outs = defaultdict(list), defaultdict(list)
     for i, e in enumerate(model.events):
-        if e.kind == "move":
-            outs[e.src].append(i)
-            ins[e.dst].append(i)
+        outs[e.src].append(i)
+        ins[e.dst].append(i)
     nxt = {}
     for L in model.road_links:
         if len(outs[L]) == 1:
             e = model.events[outs[L][0]]
-            if e.signal < 0 and e.diverge < 0 and len(ins[e.dst]) == 1 and e.dst != L:
+            # arrivals from L or departures onto the next link end the chain: their
+            # shares of a cell's flow are fixed, so they would mix the two streams
+            if e.kind == "move" and e.signal < 0 and e.diverge < 0 and len(ins[e.dst]) == 1 and e.dst != L:
                 nxt[L] = e.dst
     has_prev = set(nxt.values())
     out, seen = [], set()

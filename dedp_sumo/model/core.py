@@ -73,6 +73,9 @@ class Event:
     signal: int = -1
     phases: tuple[int, ...] = ()
     via: str = ""  # SUMO connection "fromEdge_lane>toEdge_lane" or MATSim node id
+    #: the source link's lanes that serve this move (SUMO connections; empty: unknown),
+    #: which the movements sharing them share at a signal (inference/compiled.py)
+    lanes: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -8,8 +8,9 @@ For a state ``x`` (counts per location, flat order) and controls ``c`` one step 
    ``x_m p_dep`` at a facility (``p_dep = c.dep_prob[d]`` for its departure control,
    0 without one);
 2. demand ``d_v = split_v sigma_src(v)``; for a signalized event
-   ``min(split_v sigma_src, g_v cap_step[src])`` with ``g_v`` the summed green share of
-   the phases serving ``v`` (capped at 1);
+   ``min(split_v sigma_src, g_v sig_cap_v)`` with ``g_v`` the summed green share of
+   the phases serving ``v`` (capped at 1) and ``sig_cap_v`` its lanes' share of
+   ``cap_step[src]`` (``compiled.lane_shares``);
 3. ``D_j = sum_{v -> j} d_v``; ``rho_j = min(1, R_j(x_j) / D_j)`` on links with
    ``R_j(y) = clamp(min(cap_step_j, storage_j - y), 0)``; 1 at facilities and where
    ``D_j = 0``;
@@ -191,7 +192,7 @@ def event_rates(cm: CompiledModel, dep_of_loc: torch.Tensor, x: torch.Tensor, ct
     if cm.ev_phase_e.numel():
         g = torch.zeros(c.green.shape[0], cm.E, dtype=x.dtype, device=x.device)
         g = g.index_add(1, cm.ev_phase_e, c.green[:, cm.ev_phase_p]).clamp(max=1.0)
-        d = torch.where(cm.signal_event, torch.minimum(d, g * cap[cm.src]), d)
+        d = torch.where(cm.signal_event, torch.minimum(d, g * cm.sig_cap.to(x.dtype)), d)
     d = d.expand(B, cm.E)
     D = torch.zeros(B, cm.M, dtype=x.dtype, device=x.device).index_add(1, cm.dst, d)
     R = torch.minimum(cap, sto - x).clamp(min=0)

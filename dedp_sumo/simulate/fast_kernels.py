@@ -47,6 +47,7 @@ def rates_row(A, x, dep, split, green, W):
     """Steps 1-4 for one state ``x`` [M] under controls ``dep`` [n_dep], ``split`` [E],
     ``green`` [P] into the work arrays ``W`` (:func:`rates_workspace`, float64)."""
     src, dst, is_link, p_ff, cap, sto, dep_of_loc, sig_ev, sig_ph, is_signal = A[0], A[1], A[2], A[3], A[4], A[5], A[6], A[7], A[8], A[9]
+    sig_cap = A[15]
     sigma, gsum, d0, d, D, Rr, ratio, rho, F, out, q, pi = W
     M, E, n_dep = x.shape[0], src.shape[0], dep.shape[0]
     for m in range(M):
@@ -69,7 +70,7 @@ def rates_row(A, x, dep, split, green, W):
     for v in range(E):
         dv = d0[v]
         if is_signal[v]:
-            dv = min(dv, min(gsum[v], 1.0) * cap[src[v]])
+            dv = min(dv, min(gsum[v], 1.0) * sig_cap[v])
         d[v] = dv
         D[dst[v]] += dv
     for j in range(M):
@@ -476,16 +477,17 @@ def _row_grad(A, xb, dep, split, green, nb, gb, tiny, W, leave, gF, gd, gout, gr
                 gD[j] = -grho[j] * Rr[j] / (mc * mc) * _tie(Rr[j], D[j])  # d max(D, R) / d D
     for v in range(E):
         gd[v] += gD[dst[v]]
-    # d = min(d0, min(g, 1) cap[src]) on signalised events -> d0, green
+    # d = min(d0, min(g, 1) sig_cap) on signalised events -> d0, green
+    sig_cap = A[15]
     for v in range(E):
         s = src[v]
         gd0 = gd[v]
         if is_signal[v]:
-            gc = min(gsum[v], 1.0) * cap[s]
+            gc = min(gsum[v], 1.0) * sig_cap[v]
             w = _tie(d0[v], gc)
             gd0 = gd[v] * w
             if gsum[v] <= 1.0:
-                gsum[v] = gd[v] * (1.0 - w) * cap[s]  # reused: now d loss / d gsum
+                gsum[v] = gd[v] * (1.0 - w) * sig_cap[v]  # reused: now d loss / d gsum
             else:
                 gsum[v] = 0.0
         # d0 = split sigma[src]

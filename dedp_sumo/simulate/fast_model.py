@@ -72,7 +72,7 @@ def flat_model(cm, dep_of_loc: torch.Tensor) -> tuple:
     """The model arrays the kernels take, cached on ``cm`` per ``dep_of_loc``:
 
     ``(src, dst, is_link, p_ff, cap, sto, dep_of_loc, sig_ev, sig_ph, is_signal, K,
-    in_ptr, in_ev, out_ptr, out_ev)`` (``dep_of_loc[m]`` past the last departure
+    in_ptr, in_ev, out_ptr, out_ev, sig_cap)`` (``dep_of_loc[m]`` past the last departure
     control: none); ``in_ev[in_ptr[j]:in_ptr[j+1]]`` are the events into ``j`` and
     ``out_ev[out_ptr[m]:out_ptr[m+1]]`` those out of ``m``, each in ascending order."""
     key = tuple(dep_of_loc.tolist())
@@ -93,7 +93,7 @@ def flat_model(cm, dep_of_loc: torch.Tensor) -> tuple:
               f64(cm.p_ff), np.minimum(f64(cm.cap_step), BIG), np.minimum(f64(cm.storage), BIG), i64(dep_of_loc),
               i64(cm.ev_phase_e), i64(cm.ev_phase_p),
               np.ascontiguousarray(cm.signal_event.cpu().numpy().astype(np.bool_)), i64(cm.K),
-              in_ptr, in_ev, out_ptr, out_ev)
+              in_ptr, in_ev, out_ptr, out_ev, np.minimum(f64(cm.sig_cap), BIG))
     cache[key] = arrays
     return arrays
 
