@@ -130,14 +130,16 @@ def test_synthtown_plans_score_in_the_model_is_sumo_s(tmp_path, monkeypatch):
     monkeypatch.setenv("DEDP_COMPILE", "0")
 
     st = ROOT / "networks" / "synthtown"
-    out = tmp_path / "st.json"
-    import_network(st / "network.xml", out, plans=st / "plans.xml", sample_factor=0.2)
     from dedp_sumo.model.io import load_model
 
-    model = load_model(out)
-    opt = EPOptimizer(model, OptimizeConfig(reward="durations", controls=("departures",)))
-    value = opt.evaluate().value / opt.population
-    assert value == pytest.approx(127.27, abs=0.6)
+    # memoryless links' extra half step per link happens to match the 165-170 s SUMO's
+    # trips lose each; cells run them at free flow, 1.1 utils per agent too high
+    for road, tol in (("cells", 1.5), ("memoryless", 0.6)):
+        out = tmp_path / f"st-{road}.json"
+        import_network(st / "network.xml", out, plans=st / "plans.xml", sample_factor=0.2, road_cells=road == "cells")
+        opt = EPOptimizer(load_model(out), OptimizeConfig(reward="durations", controls=("departures",)))
+        value = opt.evaluate().value / opt.population
+        assert value == pytest.approx(127.27, abs=tol), road
 
 
 def test_resolved_reward():

@@ -46,7 +46,8 @@ def two_links(length_a=10.0, length_b=10.0, steps=40, **kw):
     """origin -> a -> b -> destination with b's only entry from a: one chain of two links."""
     m = chain_model(n_agents=3, steps=steps, step_s=2.0, length=10.0, speed=1.0, **kw)
     lengths = {"link:a": length_a, "link:b": length_b}
-    return replace(m, road_cells=True, locations=tuple(replace(l, length_m=lengths.get(l.id, l.length_m)) for l in m.locations))
+    return replace(m, road_cells=True, speed_dev=0.0,
+                   locations=tuple(replace(l, length_m=lengths.get(l.id, l.length_m)) for l in m.locations))
 
 
 def test_speed_deviation_spreads_travel_times_with_fewer_cells():
@@ -136,7 +137,7 @@ def test_a_platoon_crosses_in_its_free_flow_time():
     """Two links of 5 steps each: with cells every vehicle arrives exactly 10 steps after
     it left; a memoryless link spreads the same platoon over tens of steps."""
     m = chain_model(n_agents=3, steps=40, step_s=2.0, length=10.0, speed=1.0, cap=1000.0, storage=1000.0)
-    c = with_cells(replace(m, road_cells=True))
+    c = with_cells(replace(m, road_cells=True, speed_dev=0.0))
     assert len(c.model.locations) == len(m.locations) + 8
     cm, eng, pol = pass_of(c.model)
     counts = facility_counts(c.model, cm, forward_messages(eng, pol))
@@ -164,7 +165,7 @@ def test_cell_model_mean_field_against_exact(name):
     else:
         m, bound = signal_model(n_a=2, n_b=1, steps=20, step_s=5.0, cap=0.3), 0.35
         m = replace(m, locations=tuple(replace(l, length_m=100.0, storage_veh=3.0) for l in m.locations))
-    c = with_cells(replace(m, road_cells=True))
+    c = with_cells(replace(m, road_cells=True, speed_dev=0.0))
     assert len(c.model.locations) > len(m.locations)
     cm, eng, pol = pass_of(c.model, policy="open")
     ex = exact_chain(cm, eng, pol)
@@ -191,14 +192,14 @@ def test_import_network_marks_the_road_model(tmp_path, capsys):
     st = REPO / "networks" / "synthtown"
     args = ["import-network", st / "network.xml", "--plans", st / "plans.xml", "--sample-factor", "0.2"]
     rc, out, _ = run_cli(args + ["-o", tmp_path / "cells.json.gz"], capsys)
-    assert rc == 0 and out.rstrip().endswith("; links as 126 cells")
+    assert rc == 0 and out.rstrip().endswith("; links as 106 cells")
     m = load_model(tmp_path / "cells.json.gz")
-    assert m.road_cells and not m.cell_model and m.summary()["cells"] == 126
+    assert m.road_cells and not m.cell_model and m.summary()["cells"] == 106
     rc, out, _ = run_cli(args + ["--road-model", "memoryless", "-o", tmp_path / "links.json.gz"], capsys)
     assert rc == 0 and "cells" not in out and not load_model(tmp_path / "links.json.gz").road_cells
     with pytest.raises(ValueError, match="with_cells"):
         compile_model(m)
-    assert len(with_cells(m).model.locations) == 128
+    assert len(with_cells(m).model.locations) == 108
 
 
 def test_sumo_import_reads_the_vehicles_speed_deviation(tmp_path):

@@ -4,11 +4,12 @@
     python tools/bench_cells.py --out benchmarks/cells.json [--work runs/bench/cells] [--runs 5]
         [--scenarios synthtown,grid]
 
-For each scenario and road model (``import-network --road-model cells|memoryless``):
-import, ``optimize`` (SynthTown: its defaults; the grid: ``--epochs 0``, the scenario's
-own programs), and ``validate --baselines ''`` on seeds 0..RUNS-1, which replays the
-``dedp`` policy and compares the model's prediction with SUMO's counts.  Each step is
-skipped when its output is already in WORK, so an interrupted run resumes.
+For each scenario and variant (``import-network --road-model cells|memoryless``, and on
+the grid ``optimize --signal-timing share|cycle``): import, ``optimize`` (SynthTown: its
+defaults; the grid: ``--epochs 0``, the scenario's own programs), and ``validate
+--baselines ''`` on seeds 0..RUNS-1, which replays the ``dedp`` policy and compares the
+model's prediction with SUMO's counts.  Each step is skipped when its output is already
+in WORK, so an interrupted run resumes.
 
 Writes per scenario and road model: the fidelity (R^2 and MAE overall, for the road
 links and for the facilities), SUMO's delay and score under ``dedp`` beside the model's
@@ -31,11 +32,21 @@ from benchinfo import ROOT, commit, cpu_name  # noqa: E402
 sys.path.insert(0, str(ROOT))
 from dedp_sumo.atomic import atomic_write  # noqa: E402
 
+ST = ["networks/synthtown/network.xml", "--plans", "networks/synthtown/plans.xml", "--sample-factor", "0.2"]
+GRID = ["networks/grid/grid.sumocfg", "--step", "10"]
+#: scenario -> variant -> (import-network arguments, optimize arguments)
 SCENARIOS = {
-    "synthtown": (["networks/synthtown/network.xml", "--plans", "networks/synthtown/plans.xml", "--sample-factor", "0.2"], []),
-    "grid": (["networks/grid/grid.sumocfg", "--step", "10"], ["--epochs", "0"]),
+    "synthtown": {
+        "memoryless": (ST + ["--road-model", "memoryless"], []),
+        "cells": (ST, []),
+    },
+    "grid": {
+        "memoryless": (GRID + ["--road-model", "memoryless"], ["--epochs", "0"]),
+        "cells": (GRID, ["--epochs", "0"]),
+        "memoryless, cycle timing": (GRID + ["--road-model", "memoryless"], ["--epochs", "0", "--signal-timing", "cycle"]),
+        "cells, cycle timing": (GRID, ["--epochs", "0", "--signal-timing", "cycle"]),
+    },
 }
-ROAD_MODELS = ("memoryless", "cells")
 
 
 def _cli(args: list[str], log: Path) -> float:
@@ -54,14 +65,14 @@ def model_summary(model: Path) -> str:
     return json.dumps(load_model(model).summary())
 
 
-def one(work: Path, scenario: str, road: str, runs: int) -> dict:
-    imp, opt = SCENARIOS[scenario]
-    base = work / f"{scenario}-{road}"
+def one(work: Path, scenario: str, variant: str, runs: int) -> dict:
+    imp, opt = SCENARIOS[scenario][variant]
+    base = work / f"{scenario}-{variant.replace(', ', '-').replace(' ', '_')}"
     base.mkdir(parents=True, exist_ok=True)
     model, run, rep = base / "model.json.gz", base / "run", base / "report"
     walls = {}
     if not model.is_file():
-        walls["import_s"] = _cli(["import-network", *imp, "--road-model", road, "-o", str(model)], base / "import.log")
+        walls["import_s"] = _cli(["import-network", *imp, "-o", str(model)], base / "import.log")
     if not (run / "prediction.csv").is_file():
         walls["optimize_s"] = _cli(["optimize", str(model), *opt, "-o", str(run)], base / "optimize.log")
     if not (rep / "report.json").is_file():
@@ -71,11 +82,15 @@ def one(work: Path, scenario: str, road: str, runs: int) -> dict:
     summary = json.loads(model_summary(model))
     fid = r["fidelity"]
     dedp = r["policies"]["dedp"]
+    run_doc = json.loads((run / "run.json").read_text())
     pick = lambda d: {k: d.get(k) for k in ("r2", "mae")}
     return {
         "fidelity": {"overall": pick(fid), "link": pick(fid.get("link", {})), "facility": pick(fid.get("facility", {}))},
         "sumo": {k: dedp.get(k) for k in ("delay_s", "score", "travel_time_s", "teleports")},
         "model_value_per_agent": r.get("model_value_per_agent"),
+        "delay_s": fid.get("delay_s"),
+        "import": imp, "optimize": opt,
+        "epochs": run_doc.get("epochs"),
         "road_links": summary["road_links"],
         "cells": summary["cells"],
         "wall_s": walls,
@@ -91,7 +106,7 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     results = {}
     for sc in a.scenarios.split(","):
-        results[sc] = {road: one(a.work, sc, road, a.runs) for road in ROAD_MODELS}
+        results[sc] = {v: one(a.work, sc, v, a.runs) for v in SCENARIOS[sc]}
         print(sc, json.dumps({k: v["fidelity"] for k, v in results[sc].items()}), flush=True)
     doc = {"figure": "fidelity against SUMO by road model", "runs": a.runs, "results": results,
            "machine": {"cpu": cpu_name(), "cores": os.cpu_count(), "python": platform.python_version()},

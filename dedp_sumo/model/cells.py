@@ -152,15 +152,6 @@ def with_cells(model: Model) -> Cells:
     events = list(model.events)
     cover = [(i, i, 1.0) for i in model.facilities]
     extra: list[Event] = []
-    inert = None  # a location no event enters: the source of internal moves left without a role
-
-    def inert_location() -> int:
-        nonlocal inert
-        if inert is None:
-            inert = len(locs)
-            locs.append(Location(id=f"{CELL_SEP}inert", kind="link", source_id="", length_m=dt, lanes=1.0, freespeed_mps=1.0,
-                                 flow_capacity_vps=1.0, storage_veh=1.0))
-        return inert
 
     by_src, by_dst = defaultdict(list), defaultdict(list)
     for i, e in enumerate(model.events):
@@ -234,8 +225,11 @@ def with_cells(model: Model) -> Cells:
                 events[spare.pop(0)] = ev
             else:
                 extra.append(ev)
-        for k in spare:  # more serial links than cells: their moves carry nothing
-            events[k] = replace(model.events[k], src=inert_location(), dst=index[0], split=1.0)
+        # more serial links than cells: each move left over leaves one of the links that
+        # cover no cell, which nobody enters, so it carries nothing
+        empty = [li for li in ch if li not in index]
+        for k in spare:
+            events[k] = replace(model.events[k], src=empty.pop(), dst=index[0], split=1.0)
     cm = replace(model, locations=tuple(locs), events=tuple(events) + tuple(extra), cell_model=True)
     c, li, s = (np.asarray(x) for x in zip(*cover)) if cover else (np.zeros(0, np.int64),) * 3
     return Cells(cm, (c.astype(np.int64), li.astype(np.int64), s.astype(float)), M)

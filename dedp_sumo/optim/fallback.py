@@ -268,10 +268,13 @@ def decide(opt, min_gain_s: float = MIN_GAIN_S_PER_AGENT) -> FallbackDecision:
     v_own = value(kinds)
     mg = margin(opt, min_gain_s, max(abs(v_learned), abs(v_own)))
     per_kind: dict[str, dict] = {}
+    # without an epoch nothing was learned (the initial table is not the scenario's own
+    # exactly): --epochs 0 evaluates and writes the scenario as given
+    untrained = opt.epoch_index == 0
     for k in kinds:
         v_k = v_own if len(kinds) == 1 else value((k,))
         gain = v_learned - v_k
-        per_kind[k] = {"value_learned": v_learned, "value_own": v_k, "gain": gain, "fallback": not gain > mg}
+        per_kind[k] = {"value_learned": v_learned, "value_own": v_k, "gain": gain, "fallback": untrained or not gain > mg}
     fallen = tuple(k for k in kinds if per_kind[k]["fallback"])
     if len(fallen) == len(kinds):
         fallen, v_final = kinds, v_own
