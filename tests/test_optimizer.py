@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -179,10 +180,36 @@ def test_em_step_improves_monotonically_towards_the_optimum(inference):
     assert abs(float(f[0] / f.sum()) - 2 / 3) < 0.06  # from 0.98 (the plans' split); measured 0.704
 
 
+def _same_package_env() -> dict[str, str]:
+    """The environment of a ``python -m dedp_sumo`` child that imports the dedp_sumo
+    this process imported (with the child in a folder without one: ``-m`` puts the
+    working folder first on the path, before PYTHONPATH).  Otherwise a test run from a
+    worktree beside an editable install compares two copies of the code: the child
+    took the worktree's, the test the install's, and their values differed in rounding
+    wherever the two copies' engines do."""
+    import dedp_sumo
+
+    root = str(Path(dedp_sumo.__file__).resolve().parents[1])
+    path = os.environ.get("PYTHONPATH")
+    return {**os.environ, "PYTHONUNBUFFERED": "1", "PYTHONPATH": root + (os.pathsep + path if path else "")}
+
+
+def test_a_child_run_imports_this_dedp_sumo(tmp_path):
+    """The child of the Ctrl-C test imports the package this process imported, from
+    whichever folder the tests run (see _same_package_env)."""
+    import subprocess
+    import sys
+
+    import dedp_sumo
+
+    out = subprocess.run([sys.executable, "-c", "import dedp_sumo; print(dedp_sumo.__file__)"], env=_same_package_env(),
+                         cwd=tmp_path, capture_output=True, text=True, check=True).stdout.strip()
+    assert Path(out).resolve() == Path(dedp_sumo.__file__).resolve()
+
+
 def test_ctrl_c_leaves_a_checkpoint_that_resume_continues(tmp_path):
     """SIGINT in the middle of a run: exit 130, outputs of the last complete epoch, and
     --resume reaches the same training.csv as an uninterrupted run."""
-    import os
     import signal
     import subprocess
     import sys
@@ -192,9 +219,9 @@ def test_ctrl_c_leaves_a_checkpoint_that_resume_continues(tmp_path):
     model_file = tmp_path / "m.json"
     save_model(m, model_file)
     run, ref = tmp_path / "run", tmp_path / "ref"
-    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     cmd = [sys.executable, "-m", "dedp_sumo", "optimize", str(model_file), "--epochs", "400", "--no-progress"]
-    p = subprocess.Popen(cmd + ["-o", str(run)], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen(cmd + ["-o", str(run)], env=_same_package_env(), cwd=tmp_path, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 120
     while not (run / "checkpoint.pt").exists() and time.time() < deadline:
         time.sleep(0.2)
