@@ -156,6 +156,23 @@ def test_the_fused_path_runs():
     assert fused.fused_for(_on(eng, "fused"), pol, [[]]) is None  # EP tilts: torch
 
 
+def test_the_default_is_fused_and_the_passes_left_to_torch_are_recorded():
+    """The default engine is fused; the passes it cannot take run on torch, each counted
+    with its reason (run.json's engine record): EP tilts, a state-dependent policy."""
+    assert EngineOptions().engine == "fused"
+    model = M.signal_model(steps=10)
+    cm, eng, pol = _setup(model)
+    eng = _on(eng, "fused")
+    forward_messages(eng, pol)
+    ep_value(eng, pol)
+    forward_messages(eng, pol, betas=[[torch.ones_like(a) for a in alphas] for alphas in forward_messages(eng, pol).alphas])
+    forward_messages(eng, lambda t, mean, departed: pol.step_controls(t).released(mean[pol.cmap.dep_pos], departed))
+    assert eng.ran() == {"passes": {"fused": 3, "torch": 2},
+                         "torch_because": {"EP-tilted pass": 1, "state-dependent policy": 1}}
+    forward_messages(_on(eng, "torch"), pol)  # the reference: no reason to record
+    assert eng.ran()["passes"]["torch"] == 3 and sum(eng.ran()["torch_because"].values()) == 2
+
+
 def test_congested_binomial_model_is_what_it_claims(monkeypatch):
     """A binomial bucket on the acceptance grid, and a receiving limit that binds."""
     import dedp_sumo.inference.kernel as K

@@ -11,6 +11,7 @@ import pytest
 import torch
 
 from dedp_sumo.cli import main
+from dedp_sumo.inference.options import EngineOptions
 from dedp_sumo.model.io import save_model
 from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
 from models import parallel_routes_model, signal_model
@@ -209,7 +210,8 @@ def test_a_child_run_imports_this_dedp_sumo(tmp_path):
 
 def test_ctrl_c_leaves_a_checkpoint_that_resume_continues(tmp_path):
     """SIGINT in the middle of a run: exit 130, outputs of the last complete epoch, and
-    --resume reaches the same training.csv as an uninterrupted run."""
+    --resume reaches the same training.csv as an uninterrupted run, on the default
+    engine (fused: run.json records the passes that ran)."""
     import signal
     import subprocess
     import sys
@@ -238,6 +240,45 @@ def test_ctrl_c_leaves_a_checkpoint_that_resume_continues(tmp_path):
     resumed = [r["value"] for r in csv.DictReader(open(run / "training.csv"))]
     reference = [r["value"] for r in csv.DictReader(open(ref / "training.csv"))]
     assert resumed == reference and len(resumed) == n
+    expect = EngineOptions.from_env().engine  # the default unless DEDP_ENGINE chooses
+    for d in (run, ref):
+        engine = json.loads((d / "run.json").read_text())["engine"]
+        assert engine["engine"] == expect and engine["ran"]["passes"][expect] > 0, engine
+
+
+def test_resume_continues_on_the_runs_own_engine(tmp_path, capsys, monkeypatch):
+    """The engines differ in rounding, so --resume continues on the engine the run
+    began with (the checkpoint records it): a run begun with --engine torch and resumed
+    under the default reproduces the uninterrupted torch run bit for bit; another
+    --engine is refused; a checkpoint from before the record resumes on torch, the
+    default it was written under."""
+    from conftest import run_cli
+    from dedp_sumo.rundir import RunDir
+
+    monkeypatch.delenv("DEDP_ENGINE", raising=False)
+    f = tmp_path / "m.json"
+    save_model(signal_model(n_a=30, n_b=10, steps=30), f)
+
+    def run(d, epochs, *extra):
+        return run_cli(["optimize", f, "--no-progress", "--no-fallback", "--epochs", str(epochs), "-o", tmp_path / d, *extra],
+                       capsys)
+
+    values = lambda d: [r["value"] for r in csv.DictReader(open(tmp_path / d / "training.csv"))]
+    engine = lambda d: json.loads((tmp_path / d / "run.json").read_text())["engine"]
+    assert run("ref", 4, "--engine", "torch")[0] == 0 and run("fused", 4)[0] == 0
+    assert values("fused") != values("ref")  # the test sees a resume on the wrong engine
+    assert engine("fused")["engine"] == "fused" and engine("ref")["ran"]["passes"]["fused"] == 0
+    assert run("run", 2, "--engine", "torch")[0] == 0
+    assert run("run", 3, "--resume")[0] == 0
+    assert values("run") == values("ref")[:3] and engine("run")["engine"] == "torch"
+    rc, _, err = run("run", 4, "--resume", "--engine", "fused")
+    assert rc == 2 and "engine was 'torch'" in err, err
+    rd = RunDir(tmp_path / "run")
+    state = rd.read_checkpoint()
+    del state["engine"]
+    rd.write_checkpoint(state)
+    assert run("run", 4, "--resume")[0] == 0
+    assert values("run") == values("ref") and engine("run")["engine"] == "torch"
 
 
 def test_steady_slow_progress_is_not_convergence():

@@ -127,7 +127,7 @@ def main(argv=None) -> int:
            "machine": {"cpu": cpu_name(), "cpu_count": os.cpu_count(), "torch": torch.__version__, "threads": 1,
                        "shared": "other processes share this machine; see loadavg per record"},
            "config": "ep_value (mean field, table policy, OptimizeConfig(reward='linear'), float32 model) + backward; "
-                     "torch: the default Engine (compiled step core where the work is large); fused: EngineOptions(engine='fused')",
+                     "torch: EngineOptions(engine='torch') (compiled step core where the work is large); fused: EngineOptions(engine='fused'), the default",
            "targets": TARGETS, "records": []}
     with tempfile.TemporaryDirectory(prefix="bench-fused-") as tmp:
         models = _models(Path(tmp), names)

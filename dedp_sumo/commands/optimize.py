@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import signal
 import sys
 from dataclasses import asdict, dataclass, replace
@@ -22,7 +23,7 @@ import numpy as np
 
 from dedp_sumo.errors import ConfigError, XMLFormatError
 from dedp_sumo.filenames import find_path
-from dedp_sumo.inference.options import ENGINES, EngineOptions
+from dedp_sumo.inference.options import ENGINE_ENV, ENGINES, EngineOptions
 from dedp_sumo.model.io import load_model
 from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, saved_config
 from dedp_sumo.optim.export import policy_doc, policy_tables
@@ -49,8 +50,9 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
     """``fallback_margin_s``: see :func:`write_outputs` (None keeps the learned controls
     whatever the model predicts).  ``confirm``: how learned signals are confirmed in
     SUMO before they are written (:mod:`dedp_sumo.optim.confirm`; ``runs`` 0 trusts the
-    model).  ``engine``: ``torch`` or ``fused`` (None: the environment's
-    :class:`~dedp_sumo.inference.options.EngineOptions`).  ``notify`` receives warnings
+    model).  ``engine``: ``fused`` or ``torch`` (None: the environment's
+    :class:`~dedp_sumo.inference.options.EngineOptions`; a resumed run keeps its own,
+    see :func:`_resumed_engine`).  ``notify`` receives warnings
     about the model (its time step too coarse for its links) before the run starts, and
     the confirmation's progress line.  ``bundle_model``
     copies the model file into RUN_DIR (a resumed run that bundled keeps doing so)."""
@@ -77,6 +79,9 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
         raise ConfigError(f"{run_dir}: holds a run already; pass --resume to continue it or choose another -o")
     options = EngineOptions.from_env()
     options = replace(options, engine=engine) if engine is not None else options
+    if resume:
+        chose = engine is not None or bool(os.environ.get(ENGINE_ENV, "").strip())
+        options = _resumed_engine(state.get("engine"), options, chose, rd.file(CHECKPOINT))
     opt = EPOptimizer(model, config, options)  # checks the options before RUN_DIR exists: a bad one leaves nothing
     run_dir.mkdir(parents=True, exist_ok=True)
     if resume:
@@ -125,6 +130,19 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
                             confirm=confirm, progress=progress, notify=notify)
     value = rd.read_meta()["value"]  # the initial policy's after no epoch
     return OptimizeResult(run_dir, opt.epoch_index, value, interrupted, outputs)
+
+
+def _resumed_engine(saved: str | None, options: EngineOptions, chose: bool, where) -> EngineOptions:
+    """``--resume`` continues on the engine the run began with (``saved``, from the
+    checkpoint): the torch and fused paths differ in rounding, so a run continued on the
+    other would not be the uninterrupted one.  ``chose``: --engine or DEDP_ENGINE gave
+    ``options.engine``; a different choice is refused.  A checkpoint without the record
+    predates the fused default: its run took torch unless one was chosen (and is again)."""
+    if saved is None:
+        return options if chose else replace(options, engine="torch")
+    if chose and options.engine != saved:
+        raise ConfigError(f"--resume: engine was {saved!r} in {where}, now {options.engine!r}; use the same engine")
+    return replace(options, engine=saved)
 
 
 def _check_scenario(model, model_file: Path, config: OptimizeConfig, confirm: ConfirmOptions,
@@ -201,7 +219,8 @@ def write_outputs(opt: EPOptimizer, run_dir: Path, model_file: str, *, fallback_
     value = float(opt.history[-1]["value"]) if opt.history else \
         float(decision.value_learned if decision is not None else traj.value)
     doc = {"epochs": opt.epoch_index, "value": value, "value_per_agent": value / opt.population,
-           "reward": opt.reward, "config": asdict(opt.config), "engine": asdict(opt.engine_options), "outputs": written}
+           "reward": opt.reward, "config": asdict(opt.config), "engine": {**asdict(opt.engine_options), "ran": opt.engine.ran()},
+           "outputs": written}
     if opt.ep_refreshes:
         doc["ep_sweeps"] = opt.ep_refreshes  # per message refresh: the sweeps EP ran to converge
     if decision is not None:
@@ -399,8 +418,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--device", default="cpu", help="cpu or cuda")
     p.add_argument("--engine", choices=ENGINES, default=None,
-                   help="torch (default; also the CUDA path): a torch graph per step; fused: a table policy's mean-field "
-                        "pass and its gradient in one numba call on the CPU (other passes stay on torch)")
+                   help="fused (default): a table policy's mean-field pass and its gradient in one numba call on the "
+                        "CPU, every other pass (EP tilts, nn policies, CUDA) on torch; torch: a torch graph per step "
+                        "for every pass (the reference). --resume continues on the run's own engine")
     p.add_argument("--method", choices=("adam", "em"), default="adam", help="gradient ascent (adam) or over-relaxed EM step")
     p.add_argument("--lr", type=float, default=OptimizeConfig.lr, help="Adam step size (NN policies use 1%% of it)")
     p.add_argument("--inference", choices=("meanfield", "ep"), default="meanfield",

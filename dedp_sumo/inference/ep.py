@@ -191,6 +191,10 @@ class Engine:
         dep_of_loc[dep_facility_positions] = torch.arange(len(dep_facility_positions), device=cm.device)
         self.dep_of_loc = torch.where(dep_of_loc < 0, torch.full_like(dep_of_loc, len(dep_facility_positions)), dep_of_loc)
         self.index = event_index(cm)
+        #: the forward passes run so far, per implementation, and per reason the passes
+        #: that ran on torch although the option is "fused" (run.json's engine record)
+        self.passes = {"fused": 0, "torch": 0}
+        self.torch_because: dict[str, int] = {}
         per_step = cm.kernel_entries
         if cm.device.type == "cpu" and per_step < 2e6 and "OMP_NUM_THREADS" not in os.environ:
             # small tensors: intra-op threads cost more in synchronisation than they
@@ -208,6 +212,11 @@ class Engine:
     @property
     def compiled(self) -> bool:
         return self._compiled
+
+    def ran(self) -> dict:
+        """What ran: the forward passes per implementation, and why those that the
+        option "fused" would take ran on torch (reason: passes)."""
+        return {"passes": dict(self.passes), "torch_because": dict(sorted(self.torch_because.items()))}
 
     def departed(self, flows: torch.Tensor) -> torch.Tensor:
         """Expected departures per departure control in one step."""
@@ -370,13 +379,22 @@ def begin_pass(policy) -> None:
 
 
 def _fused(engine: Engine, policy: Policy, betas):
-    """The fused engine and the policy's schedule when this pass runs fused (see
-    :func:`dedp_sumo.inference.fused.fused_for`), else None: the torch path."""
-    if engine.options.engine != "fused":
-        return None
-    from dedp_sumo.inference.fused import fused_for
+    """The fused engine and the policy's schedule when this forward pass runs fused
+    (see :func:`dedp_sumo.inference.fused.plan`), else None: the torch path.  The
+    pass is counted in ``engine.passes``, and why a pass the option "fused" would take
+    ran on torch in ``engine.torch_because``."""
+    p = None
+    if engine.options.engine == "fused":
+        from dedp_sumo.inference.fused import plan
 
-    return fused_for(engine, policy, betas)
+        p = plan(engine, policy, betas)
+    if isinstance(p, tuple):
+        engine.passes["fused"] += 1
+        return p
+    engine.passes["torch"] += 1
+    if p is not None:
+        engine.torch_because[p] = engine.torch_because.get(p, 0) + 1
+    return None
 
 
 def _fused_value(cm: CompiledModel, objective: "Objective", mean: torch.Tensor, departed: torch.Tensor) -> torch.Tensor:

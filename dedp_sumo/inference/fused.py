@@ -242,21 +242,35 @@ def schedule(engine, policy):
     return planned, split, green, dep
 
 
-def fused_for(engine, policy, betas):
-    """(FusedEngine, schedule) when this pass can run fused: the engine option is
-    "fused", mean field (betas None), the CPU, the prefix-form acceptance, numba
-    imports, the supports are within MAX_STATES and the policy's controls form a
-    schedule; else None."""
-    if getattr(engine.options, "engine", "torch") != "fused" or betas is not None or engine.cm.device.type != "cpu":
+def plan(engine, policy, betas):
+    """(FusedEngine, schedule) when this pass runs fused, else why it runs on the
+    torch path (a short phrase, or None where the engine option is "torch"): it runs
+    fused with the engine option "fused", in mean field (betas None), on the CPU, with
+    the prefix-form acceptance, where numba imports, the supports are within
+    MAX_STATES and the policy's controls form a schedule."""
+    if getattr(engine.options, "engine", "torch") != "fused":
         return None
+    if betas is not None:
+        return "EP-tilted pass"
+    if engine.cm.device.type != "cpu":
+        return f"device {engine.cm.device.type}"
     if engine.index.accept_impl != "prefix":  # the dense acceptance is the torch path's reference
-        return None
+        return "dense acceptance"
+    if getattr(policy, "step_controls", None) is None:  # before the tables and numba are built
+        return "state-dependent policy"
     if kernels() is None:
-        return None
+        return "numba unavailable"
     fe = getattr(engine, "_fused", None)
     if fe is None:
         fe = engine._fused = FusedEngine(engine)
     if not fe.supported():
-        return None
+        return f"a support above {MAX_STATES} states"
     sched = schedule(engine, policy)
-    return None if sched is None else (fe, sched)
+    return "state-dependent policy" if sched is None else (fe, sched)
+
+
+def fused_for(engine, policy, betas):
+    """(FusedEngine, schedule) when this pass can run fused (see :func:`plan`), else
+    None: the torch path."""
+    p = plan(engine, policy, betas)
+    return p if isinstance(p, tuple) else None

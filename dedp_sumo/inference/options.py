@@ -18,6 +18,8 @@ _ENV = {"compile": "DEDP_COMPILE", "compile_work": "DEDP_COMPILE_WORK", "fit_buc
         "engine": "DEDP_ENGINE"}
 #: the implementations of a pass (EngineOptions.engine)
 ENGINES = ("torch", "fused")
+#: the variable that chooses the engine
+ENGINE_ENV = _ENV["engine"]
 _FALSE = ("0", "false", "no")
 
 
@@ -35,8 +37,9 @@ class EngineOptions:
     #: checkpoint recompute; the saved tensors cost about 16 bytes per entry)
     keep_graph_work: float = 2e7
     #: "fused": a mean-field pass of a schedule policy on the CPU runs as one numba call
-    #: (inference/fused.py), every other pass on torch; "torch": every pass on torch
-    engine: str = "torch"
+    #: (inference/fused.py), every other pass (EP tilts, nn policies, CUDA) on torch;
+    #: "torch": every pass on torch (the reference)
+    engine: str = "fused"
 
     def __post_init__(self):
         if self.engine not in ENGINES:

@@ -404,6 +404,8 @@ class EPOptimizer:
             "cycle_search": self.cycle_search,
             "rng": {"torch": torch.get_rng_state(), "numpy": _numpy_rng_state(), "python": random.getstate()},
             "config": asdict(self.config),
+            # the implementations differ in rounding: --resume continues on this one
+            "engine": self.engine_options.engine,
         }
 
     def load_state_dict(self, state: dict) -> None:
