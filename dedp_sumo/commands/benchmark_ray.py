@@ -61,8 +61,10 @@ def train_on_node(model_doc: dict, config_doc: dict, name: str, seed: int) -> di
     if config.replay and seed == 0:
         if name == "ep":
             # the optimizer's checkpoint state rebuilds it on the driver (EP's messages bit for
-            # bit, as --resume does); its message-refresh log is not part of that state
-            doc["replay"] = {"state": method.opt.state_dict(), "ep_refreshes": method.opt.ep_refreshes}
+            # bit, as --resume does); its message-refresh log and its engine's record of the
+            # passes it ran are not part of that state
+            doc["replay"] = {"state": method.opt.state_dict(), "ep_refreshes": method.opt.ep_refreshes,
+                             "ran": method.opt.engine.ran()}
         else:
             doc["replay"] = {"tables": sampled_tables(task, method.sampler_policy(), sample), "value": sample.value}
     return plain(doc)
@@ -85,6 +87,9 @@ def _write_replay(model: Model, model_file: str, task, config: BenchmarkConfig, 
         method = make_method("ep", model, task, 0, config.ep_inference)
         method.opt.load_state_dict(replay["state"])
         method.opt.ep_refreshes = list(replay["ep_refreshes"])
+        # run.json's engine record counts the passes the task ran, not the rebuild's
+        method.opt.engine.passes = dict(replay["ran"]["passes"])
+        method.opt.engine.torch_because = dict(replay["ran"]["torch_because"])
         write_outputs(method.opt, run_dir, model_file, fallback_margin_s=None)
         return
     tables = {k: _numpy(v) for k, v in replay["tables"].items()}
