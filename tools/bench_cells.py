@@ -21,13 +21,11 @@ import argparse
 import json
 import os
 import platform
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from benchinfo import ROOT, commit, cpu_name  # noqa: E402
+from benchinfo import ROOT, commit, cpu_name, run_cli  # noqa: E402
 
 sys.path.insert(0, str(ROOT))
 from dedp_sumo.atomic import atomic_write  # noqa: E402
@@ -49,16 +47,6 @@ SCENARIOS = {
 }
 
 
-def _cli(args: list[str], log: Path) -> float:
-    """Run ``python -m dedp_sumo ARGS`` from the repository root; returns the wall time."""
-    t0 = time.time()
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    with open(log, "w") as fh:
-        subprocess.run([sys.executable, "-m", "dedp_sumo", *args], cwd=ROOT, env=env, check=True, stdout=fh,
-                       stderr=subprocess.STDOUT)
-    return round(time.time() - t0, 1)
-
-
 def model_summary(model: Path) -> str:
     from dedp_sumo.model.io import load_model
 
@@ -72,11 +60,11 @@ def one(work: Path, scenario: str, variant: str, runs: int) -> dict:
     model, run, rep = base / "model.json.gz", base / "run", base / "report"
     walls = {}
     if not model.is_file():
-        walls["import_s"] = _cli(["import-network", *imp, "-o", str(model)], base / "import.log")
+        walls["import_s"] = run_cli(["import-network", *imp, "-o", str(model)], base / "import.log")
     if not (run / "prediction.csv").is_file():
-        walls["optimize_s"] = _cli(["optimize", str(model), *opt, "-o", str(run)], base / "optimize.log")
+        walls["optimize_s"] = run_cli(["optimize", str(model), *opt, "-o", str(run)], base / "optimize.log")
     if not (rep / "report.json").is_file():
-        walls["validate_s"] = _cli(["validate", str(run), "--baselines", "", "--runs", str(runs), "-o", str(rep)],
+        walls["validate_s"] = run_cli(["validate", str(run), "--baselines", "", "--runs", str(runs), "-o", str(rep)],
                                    base / "validate.log")
     r = json.loads((rep / "report.json").read_text())
     summary = json.loads(model_summary(model))

@@ -34,7 +34,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from benchinfo import ROOT, commit, cpu_name  # noqa: E402
+from benchinfo import ROOT, commit, cpu_name, run_cli  # noqa: E402
 
 sys.path.insert(0, str(ROOT))
 from dedp_sumo.atomic import atomic_write  # noqa: E402
@@ -43,16 +43,6 @@ SCENARIO = ROOT / "networks" / "nguyen_dupuis" / "nguyen_dupuis.sumocfg"
 BASELINES = ("original", "shortest_path", "due")
 CHOICES = ("destination", "any")
 KEYS = ("travel_time_s", "delay_s", "teleports", "arrived", "never_inserted", "time_loss_s", "depart_delay_s")
-
-
-def _cli(args: list[str], log: Path) -> float:
-    """Run ``python -m dedp_sumo ARGS`` from the repository root; returns the wall time."""
-    t0 = time.time()
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    with open(log, "w") as fh:
-        subprocess.run([sys.executable, "-m", "dedp_sumo", *args], cwd=ROOT, env=env, check=True, stdout=fh,
-                       stderr=subprocess.STDOUT)
-    return round(time.time() - t0, 1)
 
 
 def baselines(work: Path, runs: int, workers: int) -> dict:
@@ -117,7 +107,7 @@ def run(work: Path, runs: int, runs_dedp: int, workers: int, epochs: dict[str, i
     for choice in CHOICES:
         model = work / f"nd-{choice}.json.gz"
         if not model.is_file():
-            walls[f"import_{choice}_s"] = _cli(["import-network", str(SCENARIO), "--route-choice", choice,
+            walls[f"import_{choice}_s"] = run_cli(["import-network", str(SCENARIO), "--route-choice", choice,
                                                 "-o", str(model)], work / f"import-{choice}.log")
     base_file = work / "baselines" / "report.json"
     if not base_file.is_file():
@@ -136,9 +126,9 @@ def run(work: Path, runs: int, runs_dedp: int, workers: int, epochs: dict[str, i
             cmd = ["optimize", str(model), "--controls", "routes", "--no-progress", "-o", str(run_dir)]
             if epochs[choice] is not None:
                 cmd += ["--epochs", str(epochs[choice])]
-            walls[f"optimize_{choice}_s"] = _cli(cmd, work / f"optimize-{choice}.log")
+            walls[f"optimize_{choice}_s"] = run_cli(cmd, work / f"optimize-{choice}.log")
         if not (report / "report.json").is_file():
-            walls[f"validate_{choice}_s"] = _cli(["validate", str(run_dir), "--runs", str(runs_dedp), "--workers",
+            walls[f"validate_{choice}_s"] = run_cli(["validate", str(run_dir), "--runs", str(runs_dedp), "--workers",
                                                   str(workers), "--baselines", "", "--no-progress", "-o", str(report)],
                                                  work / f"validate-{choice}.log")
         meta = json.loads((run_dir / "run.json").read_text())

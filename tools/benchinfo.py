@@ -1,7 +1,10 @@
 """What every benchmark in tools/ records about where it ran."""
 from __future__ import annotations
 
+import os
 import subprocess
+import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -28,3 +31,14 @@ def cpu_name() -> str:
     except OSError:
         pass
     return platform.processor() or platform.machine()
+
+
+def run_cli(args: list[str], log: Path) -> float:
+    """Run ``python -m dedp_sumo ARGS`` from the repository root, its output into
+    ``log``; returns the wall time."""
+    t0 = time.time()
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    with open(log, "w") as fh:
+        subprocess.run([sys.executable, "-m", "dedp_sumo", *args], cwd=ROOT, env=env, check=True, stdout=fh,
+                       stderr=subprocess.STDOUT)
+    return round(time.time() - t0, 1)
