@@ -85,6 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="'cells' (default): each link a chain of cells, one per step of its free-flow time, so that a "
                           "vehicle needs its free-flow time and a platoon keeps its shape; 'memoryless': each link one "
                           "location that vehicles leave at a constant rate (geometric travel times)")
+    imp.add_argument("--trip-routing", choices=("sumo", "free-flow"), default="sumo",
+                     help="SUMO trips and flows without routes: 'sumo' (default) take the route SUMO drives each on in one "
+                          "run of the scenario (its own seed and options), 'free-flow' the free-flow shortest path")
     imp.add_argument("-o", "--output", type=Path, required=True, help="model file to write (.json or .json.gz)")
     imp.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
@@ -125,7 +128,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             model = import_network(
                 args.source, args.output, plans=args.plans, routes=args.routes, begin_s=args.begin,
                 end_s=args.end, step_s=args.step, sample_factor=args.sample_factor, route_choice=args.route_choice,
-                road_cells=args.road_model == "cells",
+                road_cells=args.road_model == "cells", trip_routing=args.trip_routing,
             )
             s = model.summary()
             if args.json:
@@ -136,6 +139,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                     f"{s['agents']} agents, {s['signals']} signals ({s['signal_phases']} phases), "
                     f"{s['diverges']} diverges; {s['steps']} steps of {s['step_s']:g} s from {s['begin_s']:g} s ({s['source_format']})"
                     + (f"; links as {s['cells']} cells" if s["road_cells"] else "")
+                    + (f"; {s['driven_routes']} trips on the routes SUMO drove" if s["driven_routes"] else "")
                 )
             warning = model.resolution_warning()
             if warning:

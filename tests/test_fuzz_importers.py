@@ -647,7 +647,7 @@ _PEAK_CHILD = r"""
 import sys
 from pathlib import Path
 from dedp_sumo.commands.import_network import import_network
-m = import_network(Path(sys.argv[1]), Path(sys.argv[3]), routes=[Path(sys.argv[2])])
+m = import_network(Path(sys.argv[1]), Path(sys.argv[3]), routes=[Path(sys.argv[2])], trip_routing="free-flow")
 with open("/proc/self/status") as fh:
     print(len(m.agents), int(fh.read().split("VmHWM:")[1].split()[0]))
 """

@@ -270,7 +270,7 @@ def test_real_world_scenarios_match_libsumo(name):
     cfg, sumo_args = GAME_CASES[name]
     if not (GAME / cfg).is_file():
         pytest.skip(f"{GAME / cfg} is not in this SUMO installation")
-    m = import_sumo(GAME / cfg, [])
+    m = import_sumo(GAME / cfg, [], trip_routing="free-flow")  # the signals are under test; SUMO's routing run takes minutes
     tls = libsumo_tls(sumo_args or ["-c", cfg], cwd=GAME)
     want = {k: v for k, v in tls.items() if v["type"] not in RAIL_TLS_TYPES}
     assert {s.id: (s.program_id, len(s.phases)) for s in m.signals} == {k: (v["program"], v["phases"]) for k, v in want.items()}
@@ -288,7 +288,8 @@ def test_osm_city_net_with_rail_signals(tmp_path):
     subprocess.run([sys.executable, str(_HOME / "tools" / "randomTrips.py"), "-n", str(GAME / "DRT" / "osm.net.xml"),
                     "-o", str(trips), "-e", "60", "-p", "2", "--seed", "7", "--vehicle-class", "passenger"],
                    check=True, env=sumo_env(), cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    m = import_sumo(cfg, [trips])  # --routes replaces the cfg's route-files (DRT rides use bus-only stops)
+    # --routes replaces the cfg's route-files (DRT rides use bus-only stops); the signals are under test
+    m = import_sumo(cfg, [trips], trip_routing="free-flow")
     tls = libsumo_tls(["-c", cfg, "-r", trips, "--tls.all-off", "false"], cwd=GAME)
     want = {k: v for k, v in tls.items() if v["type"] not in RAIL_TLS_TYPES}
     assert len(want) == 15 and len(tls) > 15

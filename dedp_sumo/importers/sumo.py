@@ -40,8 +40,10 @@ What is read, and the approximations made (all deterministic):
   expanded into its expected count evenly spaced) and ``person``/``personFlow``
   whose ``personTrip``/``ride`` stages become one car trip from the first such
   stage's origin to the last one's destination (intermediate destinations as
-  ``via``).  Trips are routed on the free-flow shortest path (time = length /
-  speed) over the movement graph.  Walk-only persons, containers and vehicles of
+  ``via``).  Trips take the route SUMO drives them on in one run of the scenario
+  (``trip_routing="sumo"``, :mod:`dedp_sumo.importers.sumo_routing`), or the free-flow
+  shortest path (time = length / speed) over the movement graph where SUMO did not
+  insert them or with ``trip_routing="free-flow"``.  Walk-only persons, containers and vehicles of
   non-road classes (bicycle, pedestrian, rail, tram, ship, ...) are skipped; all
   other vehicle classes are modelled as cars.  ``vType`` attributes other than
   ``vClass`` are ignored.  Depart ``triggered``/``now``/... means the scenario
@@ -74,6 +76,8 @@ LANE_SATURATION_VPS = 1800.0 / 3600.0
 DEFAULT_MIN_GREEN_S = 5.0
 #: when neither the caller nor the .sumocfg gives an end: last departure + this
 DEFAULT_TAIL_S = 3600.0
+#: how trips without a route are routed (``--trip-routing``): as SUMO drives them, or at free flow
+TRIP_ROUTINGS = ("sumo", "free-flow")
 #: refuse flows that expand to more vehicles than this (a typo'd end or period)
 MAX_FLOW_VEHICLES = 1_000_000
 #: ... and all flows of a scenario together (duplicated flows, say)
@@ -561,6 +565,7 @@ class _DemandReader:
         self.stops: dict[str, str] = {}  # stopping place id -> edge id
         self.pending: list[_Pending] = []
         self.skipped = 0
+        self.driven_count = 0  # trips given the route SUMO drove (plans())
         self.flow_vehicles = 0  # departures expanded from flows so far
         #: one string object per edge id / type name, shared by all vehicles
         self._names: dict[str, str] = {e: e for e in all_edges}
@@ -831,20 +836,50 @@ class _DemandReader:
                                   f"the model holds car edges only, change the route")
             raise DemandError(f"{self._ctx(p.file, p.tag, p.id)}: unknown edge '{e}' (not in {self.net}); use edge ids from the network")
 
-    def plans(self, router: Router) -> Iterator[RawPlan]:
+    def unrouted(self) -> bool:
+        """Whether any trip needs routing; checks every edge first, so a bad one is the
+        demand's error, not SUMO's."""
+        for p in self.pending:
+            for e in (p.route or ()) + p.points:
+                self._check_edge(p, e)
+        return any(p.route is None for p in self.pending)
+
+    def _driven(self, p: _Pending, route: tuple[str, ...] | None, router: Router) -> tuple[str, ...] | None:
+        """SUMO's route for trip ``p`` if it passes the trip's points in order over
+        the model's car connections, else None (routed at free flow)."""
+        if not route or route[0] != p.points[0] or route[-1] != p.points[-1] or any(e not in self.edges for e in route):
+            return None
+        index, arcs, k = router.index, router.arcs, 1
+        for a, b in zip(route, route[1:]):
+            if (index[a], index[b]) not in arcs:
+                return None
+        for e in route:  # via edges and stops, in order
+            if k < len(p.points) - 1 and e == p.points[k]:
+                k += 1
+        return tuple(map(self._name, route)) if k >= len(p.points) - 1 else None
+
+    def plans(self, router: Router, driven: dict[str, tuple[str, ...]] | None = None) -> Iterator[RawPlan]:
         """The routed plans, in demand order, one at a time (the model is built while
-        they are made, so no list of them exists).  Trips are routed origin by origin;
+        they are made, so no list of them exists).  ``driven``: the routes SUMO drove
+        (by vehicle id), taken for trips they fit; :attr:`driven_count` counts them.  Trips are routed origin by origin;
         what is kept per origin is the paths to its destinations (a tuple shared by
         every trip with that origin and destination) or, when those would take more
         room, its shortest-path tree (5 bytes per edge)."""
         requests: dict[int, set[int]] = defaultdict(set)
         index = router.index
-        for p in self.pending:
+        driven = driven or {}
+        taken: dict[int, tuple[str, ...]] = {}
+        for i, p in enumerate(self.pending):
             if p.route is not None:
                 for e in p.route:
                     self._check_edge(p, e)
             for e in p.points:
                 self._check_edge(p, e)
+            if p.route is None and p.tag != "person":
+                route = self._driven(p, driven.get(p.id), router)
+                if route is not None:
+                    taken[i] = route
+                    continue
             for a, b in zip(p.points, p.points[1:]):
                 requests[index[a]].add(index[b])
         n = len(router.ids)
@@ -861,10 +896,13 @@ class _DemandReader:
                     break
             else:
                 routes[o] = found
+        self.driven_count = len(taken)
         pending, self.pending = self.pending, []
         for i, p in enumerate(pending):
             pending[i] = None  # type: ignore[call-overload]  # the model holds it from here on
-            if p.route is not None:
+            if i in taken:
+                route = taken.pop(i)
+            elif p.route is not None:
                 route = p.route
                 for a, b in zip(route, route[1:]):
                     if (index[a], index[b]) not in router.arcs:
@@ -917,9 +955,17 @@ def import_sumo(
     step_s: float = 60.0,
     sample_factor: float | None = None,
     route_choice: str = "destination",
+    trip_routing: str = "sumo",
+    routing_cache: dict | None = None,
 ) -> Model:
     """Read a SUMO scenario (see the module docstring for what is modelled how);
-    ``sample_factor`` None is 1 (SUMO scenarios carry no sample share)."""
+    ``sample_factor`` None is 1 (SUMO scenarios carry no sample share).
+
+    ``trip_routing``: "sumo" gives trips the routes SUMO drives (one run of the
+    scenario), "free-flow" the free-flow shortest paths; ``routing_cache`` keeps that
+    run's routes for a second import of the same scenario and window."""
+    if trip_routing not in TRIP_ROUTINGS:
+        raise ConfigError(f"--trip-routing {trip_routing}: use one of {', '.join(TRIP_ROUTINGS)}")
     if not (step_s > 0 and math.isfinite(step_s)):
         raise ConfigError(f"--step {step_s}: the time step must be positive seconds")
     check_sample_factor(sample_factor)
@@ -959,10 +1005,19 @@ def import_sumo(
         )
     if end is None:
         end = max(p.depart for p in reader.pending) + DEFAULT_TAIL_S
-    plans = reader.plans(Router(cost, movements))
+    driven = None
+    if trip_routing == "sumo" and reader.unrouted():
+        from dedp_sumo.importers.sumo_routing import driven_routes
+
+        key = (str(sc.config), str(sc.net), tuple(map(str, sc.route_files)), begin, end)
+        cache = {} if routing_cache is None else routing_cache
+        if key not in cache:
+            cache[key] = driven_routes(sc, begin, end)
+        driven = cache[key]
+    plans = reader.plans(Router(cost, movements), driven)
     steps = max(1, math.ceil((end - begin) / step_s - 1e-9))
     files = ([str(sc.config)] if sc.config else []) + [str(sc.net)] + [str(p) for p in sc.route_files] + [str(p) for p in sc.additional_files]
-    return build_model(
+    model = build_model(
         name=Path(source).name.split(".")[0],
         source_format="sumo",
         source_files=files,
@@ -978,3 +1033,4 @@ def import_sumo(
         sumo_config=str(sc.config.resolve()) if sc.config else "",
         route_choice=route_choice,
     )
+    return dataclasses.replace(model, driven_routes=reader.driven_count)

@@ -260,6 +260,9 @@ class Model:
     #: the spread of the vehicles' desired speeds (SUMO's vType speedDev: 0.1 for cars),
     #: which spreads a platoon's travel times along a chain of cells (model/cells.py)
     speed_dev: float = 0.0
+    #: trips that take the route SUMO drove them on when the scenario was imported
+    #: (importers/sumo_routing.py); the others follow free-flow shortest paths
+    driven_routes: int = 0
 
     @property
     def road_links(self) -> tuple[int, ...]:
@@ -362,4 +365,5 @@ class Model:
             "resolution": self.step_resolution(),
             "road_cells": self.road_cells,
             "cells": self.cell_total(),
+            "driven_routes": self.driven_routes,
         }
