@@ -97,13 +97,16 @@ def test_a_scenario_sumo_refuses_is_one_error_line_naming_free_flow(tmp_path, ca
 
 
 def test_the_cli_says_how_many_trips_take_sumos_routes(tmp_path, capsys, monkeypatch, sumo_home):
+    """From another working directory, the scenario named by a relative path."""
     import dedp_sumo.importers.sumo_routing as routing
 
     runs = []
     real = routing.driven_routes
     monkeypatch.setattr(routing, "driven_routes", lambda *a, **k: runs.append(a) or real(*a, **k))
     cfg = _grid_copy(tmp_path, end=60)
-    rc, stdout, err = run_cli(["import-network", cfg, "--step", "auto", "-o", tmp_path / "m.json.gz"], capsys)
+    (tmp_path / "elsewhere").mkdir()
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    rc, stdout, err = run_cli(["import-network", "../my grid/grid.sumocfg", "--step", "auto", "-o", "m.json.gz"], capsys)
     assert rc == 0, err
     assert re.search(r"; 1\d\d trips on the routes SUMO drove$", stdout.strip())
     assert len(runs) == 1  # --step auto builds the model twice, SUMO runs once

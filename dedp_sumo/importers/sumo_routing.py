@@ -49,11 +49,12 @@ def routing_command(sc, begin_s: float, end_s: float, vehroutes: Path, log: Path
     (:class:`~dedp_sumo.importers.sumo.SumoConfig`) over ``[begin_s, end_s)``."""
     from dedp_sumo.baselines.sumo_tools import binary
 
-    cmd = [binary("sumo"), "--net-file", str(sc.net)]
+    # absolute: the run starts in the scenario's folder, not in the user's
+    cmd = [binary("sumo"), "--net-file", str(Path(sc.net).resolve())]
     if sc.route_files:
-        cmd += ["--route-files", ",".join(str(p) for p in sc.route_files)]
+        cmd += ["--route-files", ",".join(str(Path(p).resolve()) for p in sc.route_files)]
     if sc.additional_files:
-        cmd += ["--additional-files", ",".join(str(p) for p in sc.additional_files)]
+        cmd += ["--additional-files", ",".join(str(Path(p).resolve()) for p in sc.additional_files)]
     if sc.config is not None:
         cmd += config_options(sc.config)
     # vehicles still driving at the end keep the route they were given at insertion
