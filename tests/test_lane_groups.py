@@ -53,3 +53,24 @@ def test_sumo_import_reads_the_lanes_of_each_move(tmp_path):
     lanes = {m.locations[e.dst].source_id: e.lanes for e in m.events if e.src == a0b0 and e.kind == "move"}
     # netgenerate's 2-lane approaches: right from lane 0, straight from both, left from lane 1
     assert lanes == {"B0bottom1": (0,), "B0C0": (0, 1), "B0B1": (1,)}
+
+
+@pytest.mark.parametrize("engine", ["torch", "fused"])
+def test_free_flowing_vehicles_cross_only_while_it_is_green(engine):
+    """Far below capacity, a signalised move sends its green share of what would leave
+    at free flow: the vehicles that reach the stop line while it is red wait.  (When the
+    green only capped the flow, a step 45% green let every free-flowing vehicle through,
+    and the model saw almost no signal delay at the grid's 10 s steps.)"""
+    from dedp_sumo.inference.options import EngineOptions
+
+    m = signal_model(n_a=2, n_b=0, steps=12)  # 2 vehicles against 2.3 a step of green capacity
+    cm = compile_model(m, dtype=F64)
+    pos = torch.as_tensor([int(cm.position[d.facility]) for d in m.departures], dtype=torch.long)
+    eng = Engine(cm, pos, compile=False, options=EngineOptions(engine=engine))
+    tr = forward_messages(eng, TablePolicy(ControlMap(m, cm, ("signals",), 1e9, 1e9, 1e9)))
+    a = int(cm.position[m.location_index()["link:a"]])
+    ac, = (cm.src == a).nonzero().flatten().tolist()
+    g = 30 / 66  # phase 0's share of the cycle
+    want = g * cm.p_ff[a] * tr.mean[:-1, a]
+    assert float(tr.flows[:, ac].sum()) > 0.5
+    assert torch.allclose(tr.flows[:, ac], want, rtol=1e-9, atol=1e-12)

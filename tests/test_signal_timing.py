@@ -25,6 +25,8 @@ from dedp_sumo.inference.compiled import compile_model
 from dedp_sumo.inference.signal_timing import STARTUP_LOST_S, SignalTiming
 from dedp_sumo.model.core import TimeGrid
 
+from models import signal_model
+
 PROGRAM = """<additional>
 <tlLogic id="A0" type="static" programID="t" offset="{offset}">
 <phase duration="{g0}" state="GGGgrrrrGGGgrrrr"/><phase duration="3" state="yyyyrrrryyyyrrrr"/>
@@ -151,12 +153,31 @@ def test_cycles_need_cycle_timing_and_a_table():
     from dedp_sumo.optim.driver import OptimizeConfig
 
     with pytest.raises(ConfigError, match="add --signal-timing cycle"):
-        OptimizeConfig(controls=("cycles",)).validate()
+        OptimizeConfig(controls=("cycles",), signal_timing="share").validate()
+    OptimizeConfig(controls=("cycles",)).validate()  # auto: cycle timing
     with pytest.raises(ConfigError, match="use --policy table"):
         OptimizeConfig(controls=("signals", "cycles"), signal_timing="cycle", policy="nn").validate()
     with pytest.raises(ConfigError, match="--lost-time -1: give a non-negative"):
         OptimizeConfig(controls=("cycles",), signal_timing="cycle", lost_time_s=-1.0).validate()
     OptimizeConfig(controls=("signals", "cycles"), signal_timing="cycle").validate()
+
+
+def test_auto_timing_sees_the_cycle_where_a_step_can_be_red():
+    """The default resolves per model: cycle timing at steps up to half the shortest
+    cycle (66 s here) or with cycles controlled, the cycle's average above; what was
+    asked for stays."""
+    import dataclasses
+
+    from dedp_sumo.optim.driver import OptimizeConfig, resolve_signal_timing
+
+    m = signal_model(steps=4)  # 10 s steps
+    coarse = dataclasses.replace(m, time=dataclasses.replace(m.time, step_s=60.0))
+    auto = OptimizeConfig()
+    assert resolve_signal_timing(m, auto) == "cycle"
+    assert resolve_signal_timing(coarse, auto) == "share"
+    assert resolve_signal_timing(coarse, OptimizeConfig(controls=("cycles",))) == "cycle"
+    assert resolve_signal_timing(m, OptimizeConfig(signal_timing="share")) == "share"
+    assert resolve_signal_timing(dataclasses.replace(m, signals=()), auto) == "share"
 
 
 def test_the_cycle_kept_is_the_least_change_among_equal_values():

@@ -26,7 +26,7 @@ from dedp_sumo.filenames import find_path
 from dedp_sumo.inference.options import ENGINE_ENV, ENGINES, EngineOptions
 from dedp_sumo.model.delay import predicted_delay
 from dedp_sumo.model.io import load_model
-from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, saved_config
+from dedp_sumo.optim.driver import REWARDS, SIGNAL_TIMINGS, EPOptimizer, OptimizeConfig, resolve_signal_timing, saved_config
 from dedp_sumo.optim.export import policy_doc, policy_tables
 from dedp_sumo.optim.confirm import DEFAULT_RUNS, Confirmation, ConfirmOptions, confirm_seeds, skip_reason, skipped
 from dedp_sumo.optim.confirm import confirm as confirm_in_sumo
@@ -71,6 +71,8 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
         saved = saved_config(state["config"])
         for k in ("controls", "policy", "method", "inference", "objective", "seed", "route_interval_s", "signal_interval_s",
                   "signal_timing", "lost_time_s"):
+            if k == "signal_timing" and config.signal_timing == "auto":
+                continue  # the run's own, as it resolved it
             if getattr(saved, k) != getattr(config, k):
                 raise ConfigError(f"--resume: {k} was {getattr(saved, k)!r} in {rd.file(CHECKPOINT)}, now {getattr(config, k)!r}; use the same options")
         if config.reward is not None and config.reward != saved.reward:
@@ -78,6 +80,8 @@ def optimize(model_file: Path, run_dir: Path, config: OptimizeConfig, *, resume:
         config = replace(saved, epochs=config.epochs, max_epochs=config.max_epochs, device=config.device)
     elif rd.has_checkpoint():
         raise ConfigError(f"{run_dir}: holds a run already; pass --resume to continue it or choose another -o")
+    else:
+        config = replace(config, signal_timing=resolve_signal_timing(model, config))  # run.json records what ran
     options = EngineOptions.from_env()
     options = replace(options, engine=engine) if engine is not None else options
     if resume:
@@ -454,8 +458,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--signal-interval", type=float, default=900.0, help="seconds per signal control interval")
     p.add_argument("--signal-timing", choices=SIGNAL_TIMINGS, default=OptimizeConfig.signal_timing,
                    help="share: each step sees a phase's green share of the cycle (fluid average); cycle: the part of "
-                        "each step the phase is green as the program runs (red time, offsets, start-up lost time; for "
-                        "steps shorter than the cycle)")
+                        "each step the phase is green as the program runs (red time, offsets, start-up lost time); auto "
+                        "(default): cycle where the step is at most half the shortest cycle or --controls has cycles, "
+                        "else share")
     p.add_argument("--lost-time", type=float, default=OptimizeConfig.lost_time_s, metavar="SECONDS",
                    help="under --signal-timing cycle: seconds at the start of every green that discharge no queue "
                         f"(default {OptimizeConfig.lost_time_s:g}, measured in SUMO: tools/calibrate_lost_time.py)")

@@ -25,6 +25,8 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
+from dedp_sumo.simulate.fast_kernels import _tie  # d min(a, b) / da as torch's minimum backward
+
 #: the kernel's clamps (kernel.py: ``_log``, the normalisation, pin)
 EPS = 1e-30
 #: backlog_fraction's clamp on the people present
@@ -167,12 +169,14 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
             w.dem[e] = split[e] * w.pdep[i] * mean_t[i]
             continue
         o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
-        capv = w.gE[e] * st.ev_cap[e] if (st.has_g and st.ev_sig[e]) else 0.0
+        sig_ev = st.has_g and st.ev_sig[e]
+        gv = w.gE[e] if sig_ev else 0.0
+        capv = gv * st.ev_cap[e]
         s = 0.0
         for k in range(S):
             x = split[e] * _sending(st.is_link[i], st.p_ff[i], st.capc[i], k, w.pdep[i])
-            if st.has_g and st.ev_sig[e] and capv < x:
-                x = capv
+            if sig_ev:  # as kernel.event_flows: min(min(x, g split k p_ff), g cap)
+                x = min(min(x, gv * split[e] * k * st.p_ff[i]), capv)
             w.d[doff + k] = x
             s += a[o + k] * x
         w.dem[e] = s
@@ -649,22 +653,23 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
         i = st.ev_src[e]
         S, doff = st.loc_S[i], st.ev_doff[e]
         sig_ev = st.has_g and st.ev_sig[e]
-        capv = w.gE[e] * st.ev_cap[e] if sig_ev else 0.0
-        gsp, gcap = 0.0, 0.0
+        gv = w.gE[e] if sig_ev else 0.0
+        capv = gv * st.ev_cap[e]
+        gsp, ggv = 0.0, 0.0
         link = st.is_link[i]
         for k in range(S):
             gd = w.g_d[doff + k]
             sg = _sending(st.is_link[i], st.p_ff[i], st.capc[i], k, w.pdep[i])
             x = split[e] * sg
-            if sig_ev:
-                if x < capv:
-                    graw = gd
-                elif x > capv:
-                    graw = 0.0
-                    gcap += gd
-                else:
-                    graw = 0.5 * gd
-                    gcap += 0.5 * gd
+            if sig_ev:  # d = min(min(x, at), capv), ties split as torch's minimum
+                free = k * st.p_ff[i]
+                at = gv * split[e] * free
+                t1 = _tie(x, at)
+                t2 = _tie(min(x, at), capv)
+                graw = gd * t2 * t1
+                g_at = gd * t2 * (1.0 - t1)
+                gsp += g_at * gv * free
+                ggv += g_at * split[e] * free + gd * (1.0 - t2) * st.ev_cap[e]
             else:
                 graw = gd
             gsp += graw * sg
@@ -672,7 +677,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
                 w.g_pdep[i] += graw * split[e] * k
         g_split[e] += gsp
         if sig_ev:
-            w.g_gE[e] += gcap * st.ev_cap[e]
+            w.g_gE[e] += ggv
     if st.has_g:
         for q in range(len(st.ph_e)):
             e = st.ph_e[q]

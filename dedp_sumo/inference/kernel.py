@@ -8,8 +8,10 @@ location and stays a proper distribution by construction:
   expectation (free-flow exit probability, capped by capacity); a facility sends
   ``k p`` with its departure probability ``p = 1 - exp(-c dt)`` (rate ``c``);
 * **event demand**: ``d_v = s_v E[sigma(X_src)]`` with the split ``s_v``; for a
-  signalized movement ``E[min(s_v sigma(X_src), g_v l_v Q dt)]`` with the green share
-  ``g_v`` and the movement's share ``l_v`` of the link's lanes (``compiled.lane_shares``);
+  signalized movement ``E[min(s_v sigma(X_src), g_v s_v X_src p_ff, g_v l_v Q dt)]``
+  with the green share ``g_v`` of the step and the movement's share ``l_v`` of the
+  link's lanes (``compiled.lane_shares``): a queue discharges the green's flow, and a
+  free-flowing vehicle leaves only if it reaches the stop line while it is green;
 * **receiving (spillback)**: a link with ``y`` vehicles accepts at most
   ``R(y) = min(Q dt, N - y)``; a movement's demand is scaled by
   ``E[min(1, R(Y) / D)]`` with the total demand ``D`` on the link, conditioned on the
@@ -240,8 +242,9 @@ def event_flows(cm: CompiledModel, qs: list[torch.Tensor], ctrl: StepControls, d
         k = torch.arange(b.size, device=dev, dtype=dt)
         d = ctrl.split[ev][:, None] * _sending(cm, b, k, p_dep)[loc]  # [e, S] demand given own count
         if g is not None:
-            capv = (g[ev] * cm.sig_cap[ev])[:, None]
-            d = torch.where(sg[:, None], torch.minimum(d, capv), d)
+            gv = g[ev][:, None]
+            at_line = gv * ctrl.split[ev][:, None] * k[None, :] * cm.p_ff[b.start:b.stop][loc][:, None]
+            d = torch.where(sg[:, None], torch.minimum(torch.minimum(d, at_line), gv * cm.sig_cap[ev][:, None]), d)
         tabs.append(d)
         qd = q if tilts is None else q * tilts[len(tabs) - 1][0]  # the sender as "can send one"
         dem = dem.index_put((ev,), (qd[loc] * d).sum(-1))

@@ -41,8 +41,8 @@ from dedp_sumo.optim.policies import CONTROLS, CYCLES, OFFSET_PARAM_S, ControlMa
 
 #: what the optimizer maximises (``--reward``)
 REWARDS = ("linear", "durations")
-#: how a step sees a signal (``--signal-timing``)
-SIGNAL_TIMINGS = ("share", "cycle")
+#: how a step sees a signal (``--signal-timing``; "auto": :func:`resolve_signal_timing`)
+SIGNAL_TIMINGS = ("auto", "share", "cycle")
 
 
 @dataclass(frozen=True)
@@ -77,8 +77,8 @@ class OptimizeConfig:
     signal_interval_s: float = 900.0
     #: "share": a movement gets its phase's green share of every step (fluid average);
     #: "cycle": the share of each step its phase is green as the program runs
-    #: (inference/signal_timing.py)
-    signal_timing: str = "share"
+    #: (inference/signal_timing.py); "auto": :func:`resolve_signal_timing`
+    signal_timing: str = "auto"
     #: seconds at the start of every green that discharge no queue, under cycle timing
     #: (inference/signal_timing.py: measured in SUMO)
     lost_time_s: float = STARTUP_LOST_S
@@ -97,7 +97,7 @@ class OptimizeConfig:
         bad = [c for c in self.controls if c not in CONTROLS + (CYCLES,)]
         if bad:
             raise ConfigError(f"--controls: unknown control(s) {', '.join(bad)}; choose from {', '.join(CONTROLS + (CYCLES,))}")
-        if CYCLES in self.controls and self.signal_timing != "cycle":
+        if CYCLES in self.controls and self.signal_timing == "share":
             raise ConfigError("--controls cycles: the fluid green share sees no cycle or offset; add --signal-timing cycle")
         if CYCLES in self.controls and self.policy != "table":
             raise ConfigError("--controls cycles: a cycle plan is one table for the whole horizon; use --policy table")
@@ -121,6 +121,18 @@ class OptimizeConfig:
             raise ConfigError("--epochs must be >= 0")
         if self.device.startswith("cuda") and not torch.cuda.is_available():
             raise ConfigError(f"--device {self.device}: CUDA is not available on this machine; use --device cpu")
+
+
+def resolve_signal_timing(model: Model, config: OptimizeConfig) -> str:
+    """``config.signal_timing``, with "auto" as "cycle" where the model's step is at most
+    half its shortest signal cycle or the cycles are controlled (a step can then be red,
+    and vehicles wait for green as in SUMO), else "share" (the cycle's average)."""
+    if config.signal_timing != "auto":
+        return config.signal_timing
+    if CYCLES in config.controls:
+        return "cycle"
+    cycles = [sp.cycle_s for sp in model.signals if sp.cycle_s > 0]
+    return "cycle" if cycles and model.time.step_s <= min(cycles) / 2 else "share"
 
 
 def saved_config(saved: dict) -> OptimizeConfig:
@@ -199,7 +211,8 @@ class EPOptimizer:
         dyn = self.cells.model
         self.cm: CompiledModel = compile_model(dyn, device=config.device, fit_buckets=self.engine_options.fit_buckets)
         pos = torch.as_tensor([int(self.cm.position[d.facility]) for d in model.departures], dtype=torch.long, device=self.cm.device)
-        timing = SignalTiming(dyn, self.cm, config.lost_time_s) if config.signal_timing == "cycle" and model.signals else None
+        cycle = resolve_signal_timing(model, config) == "cycle"
+        timing = SignalTiming(dyn, self.cm, config.lost_time_s) if cycle and model.signals else None
         self.engine = Engine(self.cm, pos, timing=timing, options=self.engine_options)
         self.cmap = ControlMap(dyn, self.cm, config.controls, config.route_interval_s, config.signal_interval_s, config.departure_interval_s,
                                cycle_control=timing is not None)

@@ -8,7 +8,9 @@ For a state ``x`` (counts per location, flat order) and controls ``c`` one step 
    ``x_m p_dep`` at a facility (``p_dep = c.dep_prob[d]`` for its departure control,
    0 without one);
 2. demand ``d_v = split_v sigma_src(v)``; for a signalized event
-   ``min(split_v sigma_src, g_v sig_cap_v)`` with ``g_v`` the summed green share of
+   ``min(split_v sigma_src, g_v split_v x_src p_ff[src], g_v sig_cap_v)`` (a free-flowing
+   vehicle leaves only if it reaches the stop line while it is green, a queue at the
+   green's flow) with ``g_v`` the summed green share of
    the phases serving ``v`` (capped at 1) and ``sig_cap_v`` its lanes' share of
    ``cap_step[src]`` (``compiled.lane_shares``);
 3. ``D_j = sum_{v -> j} d_v``; ``rho_j = min(1, R_j(x_j) / D_j)`` on links with
@@ -192,7 +194,8 @@ def event_rates(cm: CompiledModel, dep_of_loc: torch.Tensor, x: torch.Tensor, ct
     if cm.ev_phase_e.numel():
         g = torch.zeros(c.green.shape[0], cm.E, dtype=x.dtype, device=x.device)
         g = g.index_add(1, cm.ev_phase_e, c.green[:, cm.ev_phase_p]).clamp(max=1.0)
-        d = torch.where(cm.signal_event, torch.minimum(d, g * cm.sig_cap.to(x.dtype)), d)
+        at_line = g * c.split * (x * cm.p_ff.to(x.dtype))[:, cm.src]
+        d = torch.where(cm.signal_event, torch.minimum(torch.minimum(d, at_line), g * cm.sig_cap.to(x.dtype)), d)
     d = d.expand(B, cm.E)
     D = torch.zeros(B, cm.M, dtype=x.dtype, device=x.device).index_add(1, cm.dst, d)
     R = torch.minimum(cap, sto - x).clamp(min=0)

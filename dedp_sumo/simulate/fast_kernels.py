@@ -69,8 +69,9 @@ def rates_row(A, x, dep, split, green, W):
         D[j] = 0.0
     for v in range(E):
         dv = d0[v]
-        if is_signal[v]:
-            dv = min(dv, min(gsum[v], 1.0) * sig_cap[v])
+        if is_signal[v]:  # as dynamics.event_rates: min(d0, g split x p_ff, g sig_cap)
+            gm = min(gsum[v], 1.0)
+            dv = min(min(dv, gm * float(split[v]) * float(x[src[v]]) * p_ff[src[v]]), gm * sig_cap[v])
         d[v] = dv
         D[dst[v]] += dv
     for j in range(M):
@@ -477,21 +478,28 @@ def _row_grad(A, xb, dep, split, green, nb, gb, tiny, W, leave, gF, gd, gout, gr
                 gD[j] = -grho[j] * Rr[j] / (mc * mc) * _tie(Rr[j], D[j])  # d max(D, R) / d D
     for v in range(E):
         gd[v] += gD[dst[v]]
-    # d = min(d0, min(g, 1) sig_cap) on signalised events -> d0, green
+    # d = min(min(d0, g split x p_ff), g sig_cap) on signalised events -> d0, split, green
     sig_cap = A[15]
+    p_ff = A[3]
     for v in range(E):
         s = src[v]
         gd0 = gd[v]
+        g_at = 0.0  # d loss / d split through the stop-line term
         if is_signal[v]:
-            gc = min(gsum[v], 1.0) * sig_cap[v]
-            w = _tie(d0[v], gc)
-            gd0 = gd[v] * w
-            if gsum[v] <= 1.0:
-                gsum[v] = gd[v] * (1.0 - w) * sig_cap[v]  # reused: now d loss / d gsum
+            gm = min(gsum[v], 1.0)
+            free = float(xb[s]) * p_ff[s]
+            at = gm * float(split[v]) * free
+            t1 = _tie(d0[v], at)
+            t2 = _tie(min(d0[v], at), gm * sig_cap[v])
+            gd0 = gd[v] * t2 * t1
+            g_b = gd[v] * t2 * (1.0 - t1)
+            g_at = g_b * gm * free
+            if gsum[v] <= 1.0:  # reused: now d loss / d gsum
+                gsum[v] = g_b * float(split[v]) * free + gd[v] * (1.0 - t2) * sig_cap[v]
             else:
                 gsum[v] = 0.0
         # d0 = split sigma[src]
-        g_split[v] = gd0 * sigma[s]
+        g_split[v] = gd0 * sigma[s] + g_at
         gsig[s] += gd0 * float(split[v])
     for k in range(sig_ev.shape[0]):
         v = sig_ev[k]
