@@ -215,3 +215,28 @@ def test_sumo_import_reads_the_vehicles_speed_deviation(tmp_path):
     rou.write_text('<routes>\n  <vType id="calm" speedFactor="normc(1,0.02,0.2,2)"/>\n' + "\n".join(body) + "\n</routes>\n")
     m = import_network(grid / "grid.net.xml", tmp_path / "m.json.gz", routes=[rou], step_s=10.0)
     assert m.speed_dev == pytest.approx((0.02 + 0.1) / 2)  # undeclared: SUMO's passenger default
+
+
+def test_a_fragment_shorter_than_a_step_passes_its_capacity():
+    """An OSM fragment of 0.3 m between two links that trips end on stays its own location and stores
+    0.04 vehicles.  It holds what its capacity passes in a step, so 30 vehicles cross it
+    within a few steps, as in SUMO, where they overlap it.  (Holding 0.04, it let 0.04
+    through a step: an OSM city's model jammed behind every such fragment.)"""
+    from dedp_sumo.inference.compiled import link_storage
+    from dedp_sumo.model.build import RawMovement, build_model
+    from dedp_sumo.model.core import Scoring, TimeGrid
+    from models import trips
+
+    links = [link("a", 100, 10, 1.0), link("b", 0.3, 10, 1.0), link("c", 100, 10, 1.0)]
+    plans = trips(30, ["a", "b", "c"]) + [replace(p, id=f"ends_on_{r[-1]}") for r in (["a"], ["a", "b"]) for p in trips(1, r)]
+    m = build_model(name="fragment", source_format="test", source_files=["f"], links=links,
+                    movements=[RawMovement("a", "b"), RawMovement("b", "c")], plans=plans, signals=[],
+                    time=TimeGrid(0.0, 5.0, 40), scoring=Scoring())
+    m = replace(m, road_cells=True)
+    assert [m.locations[i].source_id for ch in chains(m) for i in ch if len(ch) == 1].count("b") == 1
+    c = with_cells(m)
+    b = next(l for l in c.model.locations if l.id == "link:b")
+    assert b.storage_veh < 0.05 and link_storage(b, 5.0) == 5.0
+    cm, eng, pol = pass_of(c.model)
+    arrived = facility_counts(c.model, cm, forward_messages(eng, pol))["fac:destination@c"]
+    assert arrived[20] > 29.0  # through 0.04 a step, 1.6 would have arrived by the end

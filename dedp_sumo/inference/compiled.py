@@ -98,6 +98,14 @@ class CompiledModel:
         return flat[torch.as_tensor(self.position, device=flat.device)]
 
 
+def link_storage(loc, step_s: float) -> float:
+    """The vehicles a link holds in the model: its jam storage, and at least what its
+    capacity passes in one step.  An OSM fragment of 0.2 m stores 0.1 vehicles; as its
+    own location it would pass 0.1 a step where SUMO's vehicles overlap it at full flow."""
+    per_step = loc.flow_capacity_vps * step_s
+    return max(loc.storage_veh, per_step) if math.isfinite(per_step) else loc.storage_veh
+
+
 def support_sizes(model: Model) -> np.ndarray:
     """K_m: the largest count a location can hold.
 
@@ -113,7 +121,7 @@ def support_sizes(model: Model) -> np.ndarray:
     K = np.empty(len(model.locations), dtype=np.int64)
     for i, l in enumerate(model.locations):
         if l.is_link:
-            K[i] = max(1, min(total, int(math.ceil(l.storage_veh))))
+            K[i] = max(1, min(total, int(math.ceil(link_storage(l, model.time.step_s)))))
         else:
             K[i] = max(1, int(users[i]))
     return K
@@ -238,7 +246,7 @@ def compile_model(model: Model, device: str | torch.device = "cpu", dtype=torch.
     tff_ = np.where(tff > 0, tff, 1.0)
     p_ff = np.where(tff > 0, np.minimum(1.0, dt / tff_) if model.road_cells else -np.expm1(-dt / tff_), 1.0)
     cap = np.array([l.flow_capacity_vps * dt if l.is_link else math.inf for l in locs])
-    storage = np.array([l.storage_veh if l.is_link else math.inf for l in locs])
+    storage = np.array([link_storage(l, dt) if l.is_link else math.inf for l in locs])
     ev = model.events
     src = np.array([position[e.src] for e in ev], dtype=np.int64)
     dst = np.array([position[e.dst] for e in ev], dtype=np.int64)
