@@ -339,3 +339,18 @@ def test_per_entry_helpers_take_no_tuples():
     for fn in inlined:
         args = {a.arg for a in fn.args.args}
         assert not args & {"st", "w"}, f"{fn.name} takes the Static/Work tuple: pass its arrays instead"
+
+
+def test_a_support_above_the_fused_limit_runs_on_torch():
+    """A facility of 1,100 users (SUMO's A10KW has such) has a bucket of 1,536 states:
+    the pass runs on torch, with its reason, instead of overflowing the fused engine's
+    binomial coefficients while it is built."""
+    m = M.chain_model(n_agents=1100, steps=3, cap=1000.0, storage=2000.0)
+    cm = compile_model(m, dtype=F64)
+    assert max(b.size for b in cm.buckets) > fused.MAX_STATES
+    pos = torch.as_tensor([int(cm.position[d.facility]) for d in m.departures], dtype=torch.long)
+    eng = Engine(cm, pos, compile=False, options=EngineOptions(engine="fused"))
+    pol = TablePolicy(ControlMap(m, cm, ("departures",), 1e9, 1e9, 1e9))
+    assert fused.plan(eng, pol, None) == f"a support above {fused.MAX_STATES} states"
+    tr = forward_messages(eng, pol)
+    assert float(tr.mean[-1].sum()) == pytest.approx(1100.0)

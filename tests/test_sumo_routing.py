@@ -103,7 +103,7 @@ def test_the_cli_says_how_many_trips_take_sumos_routes(tmp_path, capsys, monkeyp
     runs = []
     real = routing.driven_routes
     monkeypatch.setattr(routing, "driven_routes", lambda *a, **k: runs.append(a) or real(*a, **k))
-    cfg = _grid_copy(tmp_path, end=60)
+    _grid_copy(tmp_path, end=60)
     (tmp_path / "elsewhere").mkdir()
     monkeypatch.chdir(tmp_path / "elsewhere")
     rc, stdout, err = run_cli(["import-network", "../my grid/grid.sumocfg", "--step", "auto", "-o", "m.json.gz"], capsys)

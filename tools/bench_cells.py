@@ -19,16 +19,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from benchinfo import ROOT, commit, cpu_name, run_cli  # noqa: E402
+from benchinfo import ROOT, run_cli, write_result  # noqa: E402
 
 sys.path.insert(0, str(ROOT))
-from dedp_sumo.atomic import atomic_write  # noqa: E402
 
 ST = ["networks/synthtown/network.xml", "--plans", "networks/synthtown/plans.xml", "--sample-factor", "0.2"]
 GRID = ["networks/grid/grid.sumocfg", "--step", "10"]
@@ -96,11 +93,7 @@ def main(argv=None) -> int:
     for sc in a.scenarios.split(","):
         results[sc] = {v: one(a.work, sc, v, a.runs) for v in SCENARIOS[sc]}
         print(sc, json.dumps({k: v["fidelity"] for k, v in results[sc].items()}), flush=True)
-    doc = {"figure": "fidelity against SUMO by road model", "runs": a.runs, "results": results,
-           "machine": {"cpu": cpu_name(), "cores": os.cpu_count(), "python": platform.python_version()},
-           "commit": commit()}
-    with atomic_write(a.out) as fh:
-        fh.write(json.dumps(doc, indent=1) + "\n")
+    write_result(a.out, {"figure": "fidelity against SUMO by road model", "runs": a.runs, "results": results})
     return 0
 
 

@@ -23,17 +23,14 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import os
-import platform
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from benchinfo import ROOT, commit, cpu_name, run_cli  # noqa: E402
+from benchinfo import ROOT, run_cli, write_result  # noqa: E402
 
 sys.path.insert(0, str(ROOT))
-from dedp_sumo.atomic import atomic_write  # noqa: E402
 
 SCENARIO = "networks/grid/grid.sumocfg"
 GRID = [SCENARIO, "--step", "10"]
@@ -126,12 +123,8 @@ def main(argv=None) -> int:
              "model_equals_sumo": {r: {"per_seed": v, "mean": sum(v) / len(v)} for r, v in shares.items()},
              "sumo_seed_pairs": {"per_pair": pairs, "mean": sum(pairs) / len(pairs) if pairs else None}}
     print(json.dumps(paths), flush=True)
-    doc = {"figure": "model paths against SUMO's driven paths, and link fidelity, on the bundled grid",
-           "scenario": SCENARIO, "seeds": list(range(a.runs)), "paths": paths, "fidelity": fid,
-           "machine": {"cpu": cpu_name(), "cores": os.cpu_count(), "python": platform.python_version()},
-           "commit": commit()}
-    with atomic_write(a.out) as fh:
-        fh.write(json.dumps(doc, indent=1) + "\n")
+    write_result(a.out, {"figure": "model paths against SUMO's driven paths, and link fidelity, on the bundled grid",
+                         "scenario": SCENARIO, "seeds": list(range(a.runs)), "paths": paths, "fidelity": fid})
     return 0
 
 

@@ -42,3 +42,17 @@ def run_cli(args: list[str], log: Path) -> float:
         subprocess.run([sys.executable, "-m", "dedp_sumo", *args], cwd=ROOT, env=env, check=True, stdout=fh,
                        stderr=subprocess.STDOUT)
     return round(time.time() - t0, 1)
+
+
+def write_result(out: Path, doc: dict) -> None:
+    """``doc`` with the machine and the commit, written atomically to ``out`` as JSON."""
+    import json
+    import platform
+
+    sys.path.insert(0, str(ROOT))
+    from dedp_sumo.atomic import atomic_write
+
+    doc = {**doc, "machine": {"cpu": cpu_name(), "cores": os.cpu_count(), "python": platform.python_version()},
+           "commit": commit()}
+    with atomic_write(out) as fh:
+        fh.write(json.dumps(doc, indent=1) + "\n")

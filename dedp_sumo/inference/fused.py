@@ -163,9 +163,6 @@ class FusedEngine:
             a0[loc_off[i] + min(int(round(x0[i])), loc_S[i] - 1)] = 1.0
         self.alpha0 = a0
 
-    def supported(self) -> bool:
-        return all(b.size <= MAX_STATES for b in self.cm.buckets)
-
     def run(self, planned: bool, split: torch.Tensor, green: torch.Tensor, dep: torch.Tensor):
         """(means [H+1, M], departed [H+1, D], flows [H, E], alphas [H+1, NS] float64
         numpy); differentiable in split, green and dep."""
@@ -260,11 +257,11 @@ def plan(engine, policy, betas):
         return "state-dependent policy"
     if kernels() is None:
         return "numba unavailable"
+    if any(b.size > MAX_STATES for b in engine.cm.buckets):  # before FusedEngine builds its coefficients
+        return f"a support above {MAX_STATES} states"
     fe = getattr(engine, "_fused", None)
     if fe is None:
         fe = engine._fused = FusedEngine(engine)
-    if not fe.supported():
-        return f"a support above {MAX_STATES} states"
     sched = schedule(engine, policy)
     return "state-dependent policy" if sched is None else (fe, sched)
 
