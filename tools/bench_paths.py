@@ -16,6 +16,9 @@ live travel times):
   road links' R^2 (per location and 10 s step, and of each link's mean count) and the
   model's delay against SUMO's.
 
+With ``--steps 20,15,10,5`` it measures instead the fidelity of the defaults (SUMO's
+routes, ``--signal-timing auto``) at each model step, into ``by_step``.
+
 Each import, optimize and validate is skipped when its output is already in WORK.
 """
 from __future__ import annotations
@@ -33,7 +36,6 @@ from benchinfo import ROOT, run_cli, write_result  # noqa: E402
 sys.path.insert(0, str(ROOT))
 
 SCENARIO = "networks/grid/grid.sumocfg"
-GRID = [SCENARIO, "--step", "10"]
 ROUTINGS = ("free-flow", "sumo")
 TIMINGS = ("share", "cycle")
 
@@ -87,17 +89,18 @@ def link_means_r2(run: Path, report: Path) -> float | None:
     return r2_mae(m, p)["r2"]
 
 
-def fidelity(work: Path, routing: str, timing: str, runs: int) -> dict:
-    base = work / f"{routing}-{timing}"
+def fidelity(work: Path, routing: str, timing: str, runs: int, step: str = "10") -> dict:
+    base = work / (f"{routing}-{timing}" if step == "10" else f"step{step}")
     base.mkdir(parents=True, exist_ok=True)
-    model = work / f"{routing}.json.gz"
+    model = work / (f"{routing}.json.gz" if step == "10" else f"step{step}.json.gz")
     run, rep = base / "run", base / "report"
     walls = {}
     if not model.is_file():
-        walls["import_s"] = run_cli(["import-network", *GRID, "--trip-routing", routing, "-o", str(model)], work / f"{routing}-import.log")
+        walls["import_s"] = run_cli(["import-network", SCENARIO, "--step", step, "--trip-routing", routing, "-o", str(model)],
+                                    base / "import.log")
     if not (run / "prediction.csv").is_file():
-        walls["optimize_s"] = run_cli(["optimize", str(model), "--epochs", "0", "--signal-timing", timing, "-o", str(run)],
-                                      base / "optimize.log")
+        walls["optimize_s"] = run_cli(["optimize", str(model), "--epochs", "0", "--signal-timing", timing, "--confirm-runs", "0",
+                                       "-o", str(run)], base / "optimize.log")
     if not (rep / "report.json").is_file():
         walls["validate_s"] = run_cli(["validate", str(run), "--baselines", "", "--runs", str(runs), "-o", str(rep)],
                                       base / "validate.log")
@@ -111,8 +114,15 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--work", type=Path, default=ROOT / "runs" / "bench" / "paths")
     ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--steps", default="", help="comma list of model steps (s): fidelity of the defaults at each")
     a = ap.parse_args(argv)
     a.work.mkdir(parents=True, exist_ok=True)
+    if a.steps:
+        by_step = {s: fidelity(a.work, "sumo", "auto", a.runs, s) for s in a.steps.split(",")}
+        print(json.dumps(by_step), flush=True)
+        write_result(a.out, {"figure": "link fidelity of the bundled grid's own programs by model step", "scenario": SCENARIO,
+                             "seeds": list(range(a.runs)), "by_step": by_step})
+        return 0
     fid = {f"{r}, {t} timing": fidelity(a.work, r, t, a.runs) for r in ROUTINGS for t in TIMINGS}
     print(json.dumps(fid), flush=True)
     driven = {s: sumo_paths(s) for s in range(a.runs)}
