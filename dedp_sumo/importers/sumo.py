@@ -43,8 +43,8 @@ What is read, and the approximations made (all deterministic):
   ``via``).  Trips take the route SUMO drives them on in one run of the scenario
   (``trip_routing="sumo"``, :mod:`dedp_sumo.importers.sumo_routing`), or the free-flow
   shortest path (time = length / speed) over the movement graph where SUMO did not
-  insert them or with ``trip_routing="free-flow"``.  Walk-only persons, containers and vehicles of
-  non-road classes (bicycle, pedestrian, rail, tram, ship, ...) are skipped; all
+  insert them or with ``trip_routing="free-flow"``.  Walk-only persons, containers and
+  vehicles of non-road classes (bicycle, pedestrian, rail, tram, ship, ...) are skipped; all
   other vehicle classes are modelled as cars.  ``vType`` attributes other than
   ``vClass`` are ignored.  Depart ``triggered``/``now``/... means the scenario
   begin; only departures within ``[begin, end)`` are kept.  Routes, stops and
@@ -861,10 +861,11 @@ class _DemandReader:
     def plans(self, router: Router, driven: dict[str, tuple[str, ...]] | None = None) -> Iterator[RawPlan]:
         """The routed plans, in demand order, one at a time (the model is built while
         they are made, so no list of them exists).  ``driven``: the routes SUMO drove
-        (by vehicle id), taken for trips they fit; :attr:`driven_count` counts them.  Trips are routed origin by origin;
-        what is kept per origin is the paths to its destinations (a tuple shared by
-        every trip with that origin and destination) or, when those would take more
-        room, its shortest-path tree (5 bytes per edge)."""
+        (by vehicle id), taken for the trips they fit (``driven_count`` counts them).
+        The other trips are routed origin by origin; what is kept per origin is the
+        paths to its destinations (a tuple shared by every trip with that origin and
+        destination) or, when those would take more room, its shortest-path tree (5
+        bytes per edge)."""
         requests: dict[int, set[int]] = defaultdict(set)
         index = router.index
         driven = driven or {}

@@ -23,7 +23,7 @@ from dedp_sumo.importers.safexml import iter_elements, parse_bytes_safely
 SKIPPED_SECTIONS = frozenset({"input", "output", "report", "gui_only"})
 #: options the routing run sets itself
 OWN_OPTIONS = frozenset({"begin", "b", "end", "e", "xml-validation", "X", "ignore-route-errors"})
-#: the run's limit; a scenario that SUMO cannot simulate this fast is routed at free flow
+#: the run's limit; past it the import stops with one line naming --trip-routing free-flow
 ROUTING_TIMEOUT_S = 1800.0
 
 
@@ -57,12 +57,12 @@ def routing_command(sc, begin_s: float, end_s: float, vehroutes: Path, log: Path
         cmd += ["--additional-files", ",".join(str(Path(p).resolve()) for p in sc.additional_files)]
     if sc.config is not None:
         cmd += config_options(sc.config)
-    # vehicles still driving at the end keep the route they were given at insertion
-    # a trip SUMO cannot route is left to the importer, whose error names it
+    # vehicles still driving at the end keep the route they were given at insertion; a
+    # trip SUMO cannot route is left to the importer, whose error names it
     return cmd + ["--begin", f"{begin_s:g}", "--end", f"{end_s:g}", "--vehroute-output", str(vehroutes),
-                  "--ignore-route-errors", "true",
-                  "--vehroute-output.write-unfinished", "true", "--error-log", str(log), "--no-step-log", "true",
-                  "--duration-log.disable", "true", "--xml-validation", "never"]
+                  "--vehroute-output.write-unfinished", "true", "--ignore-route-errors", "true",
+                  "--error-log", str(log), "--no-step-log", "true", "--duration-log.disable", "true",
+                  "--xml-validation", "never"]
 
 
 def read_vehroutes(path: Path) -> dict[str, tuple[str, ...]]:
