@@ -99,11 +99,14 @@ class CompiledModel:
 
 
 def link_storage(loc, step_s: float) -> float:
-    """The vehicles a link holds in the model: its jam storage, and at least what its
-    capacity passes in one step.  An OSM fragment of 0.2 m stores 0.1 vehicles; as its
-    own location it would pass 0.1 a step where SUMO's vehicles overlap it at full flow."""
+    """The vehicles a link holds in the model: its jam storage, and for a link shorter
+    than half a step at least what its capacity passes in one step.  An OSM fragment of
+    0.2 m stores 0.1 vehicles; as its own location it would pass 0.1 a step where SUMO's
+    vehicles overlap it at full flow.  Longer links and cells keep their storage."""
     per_step = loc.flow_capacity_vps * step_s
-    return max(loc.storage_veh, per_step) if math.isfinite(per_step) else loc.storage_veh
+    if loc.free_flow_time_s < 0.5 * step_s and math.isfinite(per_step):
+        return max(loc.storage_veh, per_step)
+    return loc.storage_veh
 
 
 def support_sizes(model: Model) -> np.ndarray:
