@@ -110,3 +110,25 @@ def test_the_cli_says_how_many_trips_take_sumos_routes(tmp_path, capsys, monkeyp
     assert rc == 0, err
     assert re.search(r"; 1\d\d trips on the routes SUMO drove$", stdout.strip())
     assert len(runs) == 1  # --step auto builds the model twice, SUMO runs once
+
+
+def test_flow_vehicles_take_the_route_of_their_rank_when_the_window_cuts_the_flow(tmp_path, sumo_home):
+    """SUMO numbers a flow's vehicles from the first inside the simulated window, the
+    importer from the flow's begin: the k-th of each in the window pair up, so every
+    vehicle of a deterministic flow gets a driven route of its own flow."""
+    shutil.copy(GRID / "grid.net.xml", tmp_path / "grid.net.xml")
+    flows = tmp_path / "flows.rou.xml"
+    flows.write_text('<routes><flow id="f.a" begin="0" end="600" period="4" from="left1A1" to="D1right1"/>'
+                     '<flow id="g" begin="0" end="600" vehsPerHour="900" from="bottom2C0" to="C3top2"/></routes>')
+    model = import_sumo(tmp_path / "grid.net.xml", [flows], begin_s=100, end_s=600, step_s=10)
+    sc = resolve_scenario(tmp_path / "grid.net.xml", [flows])
+    vr = tmp_path / "vr.xml"
+    subprocess.run(routing_command(sc, 100.0, 600.0, vr, tmp_path / "log.txt"), env=sumo_env(), check=True, capture_output=True)
+    driven = read_vehroutes(vr)
+    ids = [l.source_id for l in model.locations]
+    for fid in ("f.a", "g"):
+        ours = sorted((ag for ag in model.agents if ag.id.rpartition(".")[0] == fid), key=lambda ag: int(ag.id.rpartition(".")[2]))
+        theirs = sorted((v for v in driven if v.rpartition(".")[0] == fid), key=lambda v: int(v.rpartition(".")[2]))
+        assert len(ours) == 125 and ours[0].id == f"{fid}.25" and theirs[0] == f"{fid}.0"
+        assert [tuple(ids[i] for i in ag.legs[0].route) for ag in ours] == [driven[v] for v in theirs[:len(ours)]]
+    assert model.driven_routes == 250

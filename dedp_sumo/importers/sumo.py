@@ -858,6 +858,30 @@ class _DemandReader:
                 k += 1
         return tuple(map(self._name, route)) if k >= len(p.points) - 1 else None
 
+    def _flows_aligned(self, driven: dict[str, tuple[str, ...]]) -> dict[str, tuple[str, ...]]:
+        """``driven`` by this reader's vehicle ids: a flow's k-th vehicle takes the route
+        of the k-th vehicle SUMO made of it.  SUMO numbers a flow's vehicles from the
+        first inside the simulated window, this reader from the flow's begin."""
+        theirs: dict[str, list[tuple[int, str]]] = defaultdict(list)
+        for vid in driven:
+            fid, _, i = vid.rpartition(".")
+            if fid and i.isdigit():
+                theirs[fid].append((int(i), vid))
+        ours: dict[str, list[tuple[int, str]]] = defaultdict(list)
+        for p in self.pending:
+            if p.tag == "flow" and p.route is None:
+                fid, _, i = p.id.rpartition(".")
+                ours[fid].append((int(i), p.id))
+        out = dict(driven)
+        for fid, mine in ours.items():
+            mine.sort()
+            got = sorted(theirs.get(fid, ()))
+            for (_, pid), (_, vid) in zip(mine, got):
+                out[pid] = driven[vid]
+            for _, pid in mine[len(got):]:
+                out.pop(pid, None)
+        return out
+
     def plans(self, router: Router, driven: dict[str, tuple[str, ...]] | None = None) -> Iterator[RawPlan]:
         """The routed plans, in demand order, one at a time (the model is built while
         they are made, so no list of them exists).  ``driven``: the routes SUMO drove
@@ -868,7 +892,7 @@ class _DemandReader:
         bytes per edge)."""
         requests: dict[int, set[int]] = defaultdict(set)
         index = router.index
-        driven = driven or {}
+        driven = self._flows_aligned(driven or {})
         taken: dict[int, tuple[str, ...]] = {}
         for i, p in enumerate(self.pending):
             if p.route is not None:
