@@ -2,14 +2,17 @@
 driving it, live.
 
 The controller is one of those ``validate --closed-loop`` replays, built the same way
-(:mod:`dedp_sumo.replay.value_control`, :mod:`dedp_sumo.replay.closed_loop`):
+(:mod:`dedp_sumo.replay.mpc`, :mod:`dedp_sumo.replay.value_control`,
+:mod:`dedp_sumo.replay.closed_loop`):
 
+* ``mpc`` (``dedp_mpc``): drives every traffic light of the model by the rolling-horizon
+  controller on the model's stop-line dynamics, with the run's routes and departures;
 * ``value`` (``dedp_value``): switches every traffic light of the model greedily on EP's
   value function of the run's policy; for runs that optimized signals;
 * ``policy`` (``dedp_closed_loop``): queries ``policy.pt`` every model step with the
   counts measured in SUMO and applies its greens, departures and splits.
 
-``auto`` (the default) takes ``value`` where it applies, else ``policy``.  SUMO
+``auto`` (the default) takes ``mpc`` where the model has traffic lights, else ``policy``.  SUMO
 options after ``--`` go to SUMO unchanged (``--seed``, ``--tripinfo-output``,
 ``--statistic-output``, ``-l``, ...), so SUMO writes its own output files where the
 user asks; ``--gui`` runs sumo-gui through TraCI instead of libsumo.
@@ -29,7 +32,7 @@ from typing import Sequence
 from dedp_sumo import clock
 from dedp_sumo.errors import ConfigError, SimulationError
 
-CONTROLLERS = ("auto", "value", "policy")
+CONTROLLERS = ("auto", "mpc", "value", "policy")
 #: SUMO's short and long names of the options the tool sets itself
 _SYNONYMS = {"-c": "--configuration-file", "-b": "--begin", "-e": "--end", "-r": "--route-files", "-a": "--additional-files",
              "-n": "--net-file"}
@@ -121,12 +124,15 @@ def _scenario(info, work: Path, config: Path | None):
 
 
 def _plan(info, scenario, work: Path, controller: str):
-    from dedp_sumo.replay import closed_loop, value_control
+    from dedp_sumo.replay import closed_loop, mpc, value_control
 
     if controller not in CONTROLLERS:
         raise ConfigError(f"control --controller {controller}: choose from {', '.join(CONTROLLERS)}")
-    use_value = value_control.applies(info) if controller == "auto" else controller == "value"
-    if use_value:
+    if controller == "auto":
+        controller = "mpc" if mpc.applies(info) else "policy"
+    if controller == "mpc":
+        return mpc.prepare(info, scenario)
+    if controller == "value":
         if not value_control.applies(info):
             raise ConfigError(f"{info.run_dir}: --controller value needs a run that optimized signals "
                               "(optimize --controls signals or cycles on a model with traffic lights)")
@@ -230,8 +236,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="the scenario's .sumocfg (default: the one the run was optimized on)")
     p.add_argument("--gui", action="store_true", help="run sumo-gui through TraCI instead of libsumo")
     p.add_argument("--controller", choices=CONTROLLERS, default="auto",
-                   help="value: switch signals on EP's value function (runs that optimized signals); policy: query "
-                        "policy.pt every model step; auto (default): value where it applies, else policy")
+                   help="mpc: drive the traffic lights by the rolling-horizon controller on the model; value: switch them on "
+                        "EP's value function (runs that optimized signals); policy: query policy.pt every model step; "
+                        "auto (default): mpc where the model has traffic lights, else policy")
     p.epilog = "Options after '--' go to SUMO unchanged: --seed, --tripinfo-output, --statistic-output, -l, ..."
     p.set_defaults(run=_run, sumo_options=[])
 

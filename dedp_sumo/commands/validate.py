@@ -1,8 +1,8 @@
 """``dedp-sumo validate``: replay an optimize run's policies in SUMO, next to the baselines.
 
 Every policy (the baselines, ``dedp`` = RUN_DIR's ``signals.add.xml`` and/or
-``routes.rou.xml``, and with ``--closed-loop`` ``dedp_closed_loop`` and, for runs that
-optimized signals, ``dedp_value``) runs on the
+``routes.rou.xml``, and with ``--closed-loop`` ``dedp_closed_loop``, for runs that
+optimized signals ``dedp_value``, and for models with traffic lights ``dedp_mpc``) runs on the
 same seeds ``seed .. seed + runs - 1``, each run in its own process
 (:mod:`dedp_sumo.replay.pool`).  REPORT_DIR receives ``report.json``, ``report.md``,
 ``distribution.png`` / ``.csv`` (vehicles at each activity and on roads over the day
@@ -169,12 +169,14 @@ def validate(
             failed.append({"policy": n, "seed": None, "reason": f"preparation failed: {type(e).__name__}: {e}"})
     plans.append(dedp_plan(info))
     if closed_loop:
-        from dedp_sumo.replay import value_control
+        from dedp_sumo.replay import mpc, value_control
         from dedp_sumo.replay.closed_loop import prepare
 
         plans.append(prepare(info, scenario, work / "closed_loop"))
         if value_control.applies(info):
             plans.append(value_control.prepare(info, scenario, work / "value_control"))
+        if mpc.applies(info):
+            plans.append(mpc.prepare(info, scenario))
     plans.extend(extra_plans)
     order = [p.policy for p in plans]
     if len(set(order)) != len(order):
@@ -290,8 +292,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--baselines", default=None,
                    help="comma list of baselines (default: those that apply to the run's controls); '' for none")
     p.add_argument("--workers", type=int, default=None, help="parallel SUMO processes (default: CPU count)")
-    p.add_argument("--closed-loop", action="store_true", help="also query the policy through libsumo (dedp_closed_loop) and, where the run optimized signals, switch them "
-                        "greedily on EP's value function (dedp_value)")
+    p.add_argument("--closed-loop", action="store_true", help="also query the policy through libsumo (dedp_closed_loop); where the run optimized signals, switch them "
+                        "greedily on EP's value function (dedp_value); where the model has traffic lights, drive them by "
+                        "the rolling-horizon controller (dedp_mpc)")
     p.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT_S, help="seconds before a SUMO run counts as hung")
     p.add_argument("--end", type=float, default=None, help="simulate only until this time (s), for quick checks")
     p.add_argument("--backend", choices=("local", "ray"), default="local",

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 from dedp_sumo.errors import ConfigError, SignalProgramError
+from dedp_sumo.model.webster import ALL_RED_S, LONGEST_TRANSITION_S, YELLOW_S
 from dedp_sumo.replay.controller import Controller
 from dedp_sumo.replay.plan import Scenario
 
@@ -206,10 +207,11 @@ class MaxPressureController(Controller):
                 nxt = phases[(i + k) % n]
                 if _is_green(nxt.state):
                     break
+                # a transition of hours (programs that never switch) is not one a driver sees
                 if any(c in "yY" for c in nxt.state):
-                    y += nxt.duration
+                    y += nxt.duration if nxt.duration <= LONGEST_TRANSITION_S else YELLOW_S
                 else:
-                    r += nxt.duration
+                    r += nxt.duration if nxt.duration <= LONGEST_TRANSITION_S else ALL_RED_S
             states.append(ph.state)
             yellow.append(y)
             red.append(r)

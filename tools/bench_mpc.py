@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""``dedp_mpc`` against SUMO's controllers and max-pressure, on the bundled grid and on
+SUMO's example scenarios with traffic lights and trips-only demand.
+
+    python tools/bench_mpc.py --out benchmarks/mpc.json [--work runs/bench/mpc] [--runs 5] [--scenarios grid,cross]
+
+Scenarios: the bundled ``grid``; from ``$SUMO_HOME/tools/game`` as shipped, ``cross``
+(one junction), ``corridor`` (three lights in a row), ``fkk_in`` (Ingolstadt, OSM) and
+``square`` (12 lights), whose own programs never switch (they are games: the player
+switches the lights); and ``drt_city`` (an OSM city with 15 actuated lights, an hour of
+``randomTrips.py`` trips; tools/bench_osm.py).  Each is imported with the defaults
+but ``--step auto``, evaluated with its own programs (``optimize --epochs 0
+--confirm-runs 0``), and replayed by ``validate`` with ``original``, ``webster``
+(``tlsCycleAdaptation.py``), ``actuated``, ``delay_based``, ``max_pressure``, ``dedp``
+(what optimize wrote: the programs, or the Webster plans that replace programs that
+never switch) and ``dedp_mpc`` on seeds 0..RUNS-1.  Steps whose output is in WORK
+are skipped.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_osm import GAME, drt_city  # noqa: E402
+from benchinfo import ROOT, run_cli, write_result  # noqa: E402
+
+sys.path.insert(0, str(ROOT))
+
+SCENARIOS = {"grid": lambda work: ROOT / "networks" / "grid" / "grid.sumocfg",
+             "cross": lambda work: GAME / "cross.sumocfg", "corridor": lambda work: GAME / "corridor.sumocfg",
+             "fkk_in": lambda work: GAME / "fkk_in.sumocfg", "square": lambda work: GAME / "square.sumocfg",
+             "drt_city": drt_city}
+BASELINES = ("original", "webster", "actuated", "delay_based", "max_pressure")
+
+
+def one(work: Path, name: str, runs: int) -> dict:
+    from dedp_sumo.commands.validate import validate
+    from dedp_sumo.replay import mpc
+    from dedp_sumo.rundir import RunDir
+
+    cfg = SCENARIOS[name](work)
+    base = work / name
+    base.mkdir(parents=True, exist_ok=True)
+    model, run, rep = base / "model.json.gz", base / "run", base / "report"
+    if not model.is_file():
+        run_cli(["import-network", str(cfg), "--step", "auto", "--json", "-o", str(model)], base / "import.log")
+    if not (run / "prediction.csv").is_file():
+        run_cli(["optimize", str(model), "--epochs", "0", "--confirm-runs", "0", "--no-progress", "-o", str(run)],
+                base / "optimize.log")
+    if not (rep / "report.json").is_file():
+        info = RunDir(run).load()
+        validate(run, rep, runs=runs, baselines=BASELINES, workers=2, progress=False,
+                 extra_plans=[mpc.prepare(info, None)])
+    summary = json.loads((base / "import.log").read_text().splitlines()[0])
+    r = json.loads((rep / "report.json").read_text())
+    pol = {}
+    for p, d in r["policies"].items():
+        pol[p] = {k: d.get(k) for k in ("delay_s", "travel_time_s", "arrived", "teleports", "runs_ok")}
+        pol[p]["delay_s_interval95"] = d.get("interval95", {}).get("delay_s")
+        if d.get("decision_ms"):
+            pol[p]["decision_ms"] = d["decision_ms"]
+    fid = r["fidelity"]
+    return {"scenario": str(cfg), "signals": summary["signals"], "agents": summary["agents"], "step_s": summary["step_s"],
+            "seeds": r.get("seeds"), "policies": pol,
+            "fidelity": {"link_r2": fid.get("link", {}).get("r2"), "delay_s": fid.get("delay_s")}}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--work", type=Path, default=ROOT / "runs" / "bench" / "mpc")
+    ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--scenarios", default=",".join(SCENARIOS))
+    a = ap.parse_args(argv)
+    results = {}
+    for name in a.scenarios.split(","):
+        results[name] = one(a.work, name, a.runs)
+        print(name, json.dumps({p: d["delay_s"] and round(d["delay_s"], 1) for p, d in results[name]["policies"].items()}),
+              flush=True)
+    write_result(a.out, {"figure": "mean delay per vehicle (s) in SUMO: dedp_mpc against the scenarios' programs and "
+                                   "SUMO's controllers", "runs": a.runs, "results": results})
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
