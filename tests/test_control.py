@@ -68,3 +68,29 @@ def test_bad_sumo_options_and_another_scenario_get_one_line(st_run, tmp_path, ca
     assert rc == 2 and len(lines) == 1 and "of the run's model is not in the network" in lines[0], err
     rc, _, err = run_cli(["control", st_run, "--controller", "value"], capsys)
     assert rc == 2 and "optimized signals" in err
+
+
+@pytest.mark.sumo
+def test_control_drives_the_lights_by_the_rolling_horizon_controller(tmp_path, capsys):
+    """A run on a model with traffic lights is controlled by dedp_mpc by default, which
+    switches them on the queues it sees, and SUMO writes the user's files."""
+    import xml.etree.ElementTree as ET
+
+    from test_signals_validate import _crossing
+
+    cfg = _crossing(tmp_path, we_vph=900, ns_vph=200, demand_s=300, end_s=400, cycle_s=150)
+    model, run = tmp_path / "cross.json.gz", tmp_path / "run"
+    assert run_cli(["import-network", cfg, "--step", "5", "-o", model], capsys)[0] == 0
+    assert run_cli(["optimize", model, "--epochs", "0", "--confirm-runs", "0", "--no-progress", "-o", run], capsys)[0] == 0
+    trips, states = tmp_path / "trips.xml", tmp_path / "tls states.xml"
+    (tmp_path / "watch.add.xml").write_text(f'<additional><timedEvent type="SaveTLSStates" source="C" dest="{states}"/>'
+                                            '</additional>')
+    rc, out, err = run_cli(["control", run, "--", "--tripinfo-output", trips, "-a", tmp_path / "watch.add.xml"], capsys)
+    assert rc == 0, err
+    assert out.startswith("dedp_mpc: simulated to ") and "decisions" in out
+    assert len(ET.parse(trips).getroot().findall("tripinfo")) > 50
+    # the 150 s program switches 5 times in 400 s; the controller switched on the queues
+    # (measured: 25 times)
+    shown = [e.get("state") for e in ET.parse(states).getroot().iter("tlsState")]
+    switches = sum("y" in b and "y" not in a for a, b in zip(shown, shown[1:]))
+    assert switches > 12, switches

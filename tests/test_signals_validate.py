@@ -144,6 +144,8 @@ def test_a_shorter_cycle_is_found_and_sumo_confirms_it(tmp_path):
     closed, value = rep["policies"]["dedp_closed_loop"], rep["policies"]["dedp_value"]
     assert closed["delay_s"] == dedp["delay_s"] and closed["arrived"] == dedp["arrived"]
     assert value["runs_ok"] == SEEDS and value["interval95"]["delay_s"][1] < orig["interval95"]["delay_s"][0]
+    mpc = rep["policies"]["dedp_mpc"]
+    assert mpc["runs_ok"] == SEEDS and mpc["interval95"]["delay_s"][1] < orig["interval95"]["delay_s"][0]
 
 
 def _crossing(tmp_path, *, we_vph: float, ns_vph: float, demand_s: float, end_s: float, cycle_s: float = 90.0):

@@ -352,13 +352,15 @@ def test_closed_loop_sets_the_policy_greens_on_the_grid(tmp_path, sumo_home, mon
         assert all(10.0 - 0.05 <= p["durations_s"][i] <= 80.0 + 0.05 for i in (0, 2))  # min/max green
         changed += abs(p["durations_s"][0] - 42.0) >= 2.0
     assert changed >= 8  # the policy differs from the scenario's 42/42 s split
-    for name in ("original", "dedp", "dedp_closed_loop", "dedp_value"):
+    for name in ("original", "dedp", "dedp_closed_loop", "dedp_value", "dedp_mpc"):
         assert doc["policies"][name]["runs_ok"] == 1
         assert doc["policies"][name]["arrived"] > 500  # traffic flows under every program
     value_log = json.loads((rep / "runs" / "dedp_value" / "seed0" / "metrics.json").read_text())["controller"]
     assert value_log["signals"] == 16 and value_log["switches"] > 16  # it switches on the counts it reads
+    mpc_log = json.loads((rep / "runs" / "dedp_mpc" / "seed0" / "metrics.json").read_text())["controller"]
+    assert mpc_log["signals"] == 16 and mpc_log["switches"] > 16
     # report.json records each controller's wall time per decision (the open-loop plans have none)
-    for name in ("dedp_closed_loop", "dedp_value"):
+    for name in ("dedp_closed_loop", "dedp_value", "dedp_mpc"):
         d = doc["policies"][name]["decision_ms"]
         assert 0 < d["mean"] <= d["max"] and d["max_share_of_interval"] == pytest.approx(d["max"] / (1e3 * d["interval_s"]))
     assert doc["policies"]["dedp_closed_loop"]["decision_ms"]["interval_s"] == 60.0

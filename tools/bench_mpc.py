@@ -62,9 +62,16 @@ def one(work: Path, name: str, runs: int) -> dict:
         pol[p]["delay_s_interval95"] = d.get("interval95", {}).get("delay_s")
         if d.get("decision_ms"):
             pol[p]["decision_ms"] = d["decision_ms"]
+    # paired by seed: on how many seeds dedp_mpc's delay is below each other policy's
+    by: dict[str, dict[int, float]] = {}
+    for x in r["per_run"]:
+        if x.get("delay_s") is not None:
+            by.setdefault(x["policy"], {})[x["seed"]] = x["delay_s"]
+    ours = by.get("dedp_mpc", {})
+    lower = {p: sum(ours[s] < d[s] for s in ours if s in d) for p, d in by.items() if p != "dedp_mpc"}
     fid = r["fidelity"]
     return {"scenario": str(cfg), "signals": summary["signals"], "agents": summary["agents"], "step_s": summary["step_s"],
-            "seeds": r.get("seeds"), "policies": pol,
+            "seeds": r.get("seeds"), "policies": pol, "seeds_dedp_mpc_lower": lower,
             "fidelity": {"link_r2": fid.get("link", {}).get("r2"), "delay_s": fid.get("delay_s")}}
 
 
