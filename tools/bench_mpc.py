@@ -65,8 +65,8 @@ def one(work: Path, name: str, runs: int) -> dict:
     # paired by seed: on how many seeds dedp_mpc's delay is below each other policy's
     by: dict[str, dict[int, float]] = {}
     for x in r["per_run"]:
-        if x.get("delay_s") is not None:
-            by.setdefault(x["policy"], {})[x["seed"]] = x["delay_s"]
+        if x["ok"]:
+            by.setdefault(x["policy"], {})[x["seed"]] = x["metrics"]["delay_s"]
     ours = by.get("dedp_mpc", {})
     lower = {p: sum(ours[s] < d[s] for s in ours if s in d) for p, d in by.items() if p != "dedp_mpc"}
     fid = r["fidelity"]
