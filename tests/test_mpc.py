@@ -88,3 +88,73 @@ def test_mpc_beats_max_pressure_and_the_program_on_a_crossing(sumo_home, tmp_pat
     tl = mpc["timeline"][1:-1]
     assert set(_runs(tl, lambda s: "y" in s)) == {3}  # the scenario's yellow on every switch
     assert min(_runs(tl, lambda s: "y" not in s)) >= spec.decisions.min_green_s
+
+
+_PEDESTRIANS = r"""
+import json, pickle, sys
+import xml.etree.ElementTree as ET  # the test's own net
+import libsumo as traci
+spec, cfg, net, end = pickle.loads(bytes.fromhex(sys.argv[1])), sys.argv[2], sys.argv[3], float(sys.argv[4])
+arms = {e.get("id"): set(e.get("crossingEdges").split()) for e in ET.parse(net).getroot().iter("edge")
+        if e.get("function") == "crossing"}
+traci.start(["sumo", "-c", cfg, "--no-step-log", "true", "--no-warnings", "true", "--seed", "1"])
+ctl = spec.make(None)
+ctl.start(traci)
+edge = traci.lane.getEdgeID
+links = [c[0] for c in traci.trafficlight.getControlledLinks("C")]
+walks = {i: edge(b) for i, (a, b, _) in enumerate(links) if a.startswith(":")}
+drives = {i: {edge(a), edge(b)} for i, (a, b, _) in enumerate(links) if not a.startswith(":")}
+conflicts, walked, nxt = 0, 0, traci.simulation.getTime()
+while traci.simulation.getTime() < end:
+    traci.simulationStep()
+    t = traci.simulation.getTime()
+    if t + 1e-9 >= nxt:
+        ctl.step(traci, t)
+        nxt += ctl.interval_s
+    walked += traci.simulation.getArrivedPersonNumber()
+    state = traci.trafficlight.getRedYellowGreenState("C")
+    for c in walks.values():
+        if traci.edge.getLastStepPersonIDs(c):  # someone on it: no vehicle crossing its arm may have priority
+            conflicts += any(state[i] == "G" and d & arms[c] for i, d in drives.items())
+print("PED-JSON " + json.dumps({"conflicts": conflicts, "walked": walked}))
+traci.close()
+"""
+
+
+@pytest.mark.sumo
+def test_no_vehicle_gets_green_across_people_still_crossing(sumo_home, tmp_path):
+    """A crossing with sidewalks and pedestrian crossings, people walking across both
+    roads every 6 s: max_pressure gives vehicles a protected green across crossings people
+    are still on (measured: 11 s of such conflicts in 700 s), dedp_mpc clears the
+    crossings first (0 s; 140 people crossed).  The rule is dedp_mpc's own."""
+    import json
+    import subprocess
+    import sys
+
+    from conftest import REPO, netconvert_plain, sumo_env
+    from dedp_sumo.replay.max_pressure import MaxPressureSpec
+
+    arms = [("W", -200, 0), ("E", 200, 0), ("N", 0, 200), ("S", 0, -200)]
+    net = netconvert_plain(tmp_path / "walk.net.xml", '<node id="C" x="0" y="0" type="traffic_light"/>' + "".join(
+        f'<node id="{n}" x="{x}" y="{y}"/>' for n, x, y in arms), "".join(
+        f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="1" speed="13.89" sidewalkWidth="2"/>'
+        for n, _, _ in arms for a, b in ((n, "C"), ("C", n))), "--crossings.guess", "true", "--no-turnarounds", "true")
+    (tmp_path / "walk.rou.xml").write_text("""<routes>
+    <flow id="we" begin="0" end="600" vehsPerHour="900" from="WC" to="CE" departSpeed="max"/>
+    <flow id="ns" begin="0" end="600" vehsPerHour="300" from="NC" to="CS" departSpeed="max"/>
+    <personFlow id="p_we" begin="0" end="600" period="6"><walk from="WC" to="CE"/></personFlow>
+    <personFlow id="p_ns" begin="3" end="600" period="6"><walk from="NC" to="CS"/></personFlow>
+</routes>
+""")
+    cfg = tmp_path / "walk.sumocfg"
+    cfg.write_text(f'<configuration><input><net-file value="{net}"/><route-files value="{tmp_path / "walk.rou.xml"}"/>'
+                   '</input><time><begin value="0"/><end value="700"/></time></configuration>')
+    seen = {}
+    for name, spec in (("max_pressure", MaxPressureSpec()), ("dedp_mpc", MpcSpec())):
+        res = subprocess.run([sys.executable, "-c", _PEDESTRIANS, pickle.dumps(spec).hex(), str(cfg), str(net), "700"],
+                             env={**sumo_env(), "PYTHONPATH": str(REPO)}, capture_output=True, text=True, timeout=300)
+        line = next((l for l in res.stdout.splitlines() if l.startswith("PED-JSON ")), None)
+        assert line is not None, res.stderr[-2000:]
+        seen[name] = json.loads(line[len("PED-JSON "):])
+    assert seen["max_pressure"]["conflicts"] > 0, seen  # the rule has something to prevent
+    assert seen["dedp_mpc"]["conflicts"] == 0 and seen["dedp_mpc"]["walked"] > 100, seen

@@ -280,8 +280,7 @@ class MaxPressureController(Controller):
             nxt = choose_phase(pressures, waiting, sig.current, now, sig.green_since, sig.last_served, self.spec)
             if nxt == sig.current:
                 continue
-            steps = clearance(sig.states[sig.current], sig.states[nxt], sig.yellow_s[sig.current],
-                              sig.red_s[sig.current])
+            steps = self.transition(traci, sig, nxt)
             sig.switches += 1
             sig.target = nxt
             t = now
@@ -293,6 +292,10 @@ class MaxPressureController(Controller):
                 traci.trafficlight.setRedYellowGreenState(sig.tls_id, sig.pending[0][0])
             else:
                 self._green(traci, sig, nxt, now)
+
+    def transition(self, traci: Any, sig: _Signal, nxt: int) -> list[tuple[str, float]]:
+        """The states, with their durations, that lead from the current green to ``nxt``'s."""
+        return clearance(sig.states[sig.current], sig.states[nxt], sig.yellow_s[sig.current], sig.red_s[sig.current])
 
     def pressures(self, traci: Any, sig: _Signal, queue, counts, jammed, now: float) -> list[float | None]:
         """Each green phase's pressure (None: nothing to serve); see :func:`phase_pressure`."""

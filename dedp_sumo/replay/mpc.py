@@ -24,9 +24,10 @@ clearance and the lost time of every lane that stops and starts again, so the
 controller does not switch unless the queues it serves pay for them.
 
 Yellow, all-red, the decisions after a minimum green and the spillback and starvation
-guards are ``max_pressure``'s (:mod:`dedp_sumo.replay.max_pressure`).  A green that
-starts with people at its crossings lasts the walk interval plus their crossing time,
-and no green ends while someone is on a crossing it serves.
+guards are ``max_pressure``'s (:mod:`dedp_sumo.replay.max_pressure`).  Pedestrians: a
+green that starts with people waiting at its crossings lasts the walk interval plus
+their crossing time (HCM), and a crossing someone walks on when its green ends turns red
+first, for as long as crossing it takes, before any conflicting vehicle gets green.
 """
 from __future__ import annotations
 
@@ -188,9 +189,8 @@ class _Layout:
     #: lanes that feed an incoming lane's edge -> the incoming lanes of that edge
     feeders: dict[str, list[int]]
     headway: list[float]
-    #: per green phase: the time its pedestrian crossings need, and their edges
-    walk_s: list[float]
-    crossings: list[tuple[str, ...]]
+    #: pedestrian crossings: link index -> (crossing edge, length, walking areas at its ends)
+    crossings: dict[int, tuple[str, float, tuple[str, ...]]]
 
 
 class MpcController(MaxPressureController):
@@ -250,30 +250,51 @@ class MpcController(MaxPressureController):
                 if i not in feeders.setdefault(up, []):
                     feeders[up].append(i)
         headway = [self._headway.get(self._lane_info(traci, l)[0], self.mpc.headway_s) for l in lanes]
-        walk_s, crossings = self._crossings(traci, sig)
         return _Layout(lanes, movements, out_lanes, green, [y + r for y, r in zip(sig.yellow_s, sig.red_s)], feeders,
-                       headway, walk_s, crossings)
+                       headway, self._crossings(traci, sig))
 
-    def _crossings(self, traci: Any, sig: _Signal) -> tuple[list[float], list[tuple[str, ...]]]:
-        """Per green phase: the time its pedestrian crossings need (the walk interval plus
-        the crossing at walking speed, HCM; 0 without any) and the crossings' edges."""
-        links = traci.trafficlight.getControlledLinks(sig.tls_id)
-        lanes = [[l for conn in conns for l in conn[:2] if l.startswith(":")] for conns in links]
-        need, edges = [], []
-        for state in sig.states:
-            ours = [l for i, c in enumerate(state) if c in "Gg" and i < len(lanes) for l in lanes[i]]
-            need.append(max((WALK_S + traci.lane.getLength(l) / WALK_MPS for l in ours), default=0.0))
-            edges.append(tuple(sorted({traci.lane.getEdgeID(l) for l in ours})))
-        return need, edges
+    def _crossings(self, traci: Any, sig: _Signal) -> dict[int, tuple[str, float, tuple[str, ...]]]:
+        """The light's pedestrian crossings: link index -> (crossing edge, its length, the
+        walking areas at its ends)."""
+        out = {}
+        for i, conns in enumerate(traci.trafficlight.getControlledLinks(sig.tls_id)):
+            for area, crossing, _via in conns:  # a crossing's link leads from a walking area onto it
+                if area.startswith(":") and crossing.startswith(":"):
+                    ends = {traci.lane.getEdgeID(area)} | {traci.lane.getEdgeID(l[0]) for l in traci.lane.getLinks(crossing)}
+                    out[i] = (traci.lane.getEdgeID(crossing), traci.lane.getLength(crossing), tuple(sorted(ends)))
+        return out
 
-    def _walking(self, traci: Any, lay: _Layout, phase: int) -> bool:
-        return any(traci.edge.getLastStepPersonIDs(e) for e in lay.crossings[phase])
+    def _on(self, traci: Any, lay: _Layout, links) -> list[int]:
+        """Those of the crossing ``links`` that someone is walking on."""
+        return [i for i in links if traci.edge.getLastStepPersonIDs(lay.crossings[i][0])]
 
     def _green(self, traci: Any, sig: _Signal, phase: int, now: float) -> None:
         super()._green(traci, sig, phase, now)
         lay = self._layout[sig.tls_id]
-        if self._walking(traci, lay, phase):  # people waiting to cross get their whole walk phase
-            sig.next_decision = max(sig.next_decision, now + lay.walk_s[phase])
+        ours = {lay.crossings[i][0]: i for i, c in enumerate(sig.states[phase]) if c in "Gg" and i in lay.crossings}
+        waiting = set()
+        for i in ours.values():
+            for area in lay.crossings[i][2]:
+                for p in traci.edge.getLastStepPersonIDs(area):
+                    if traci.person.getNextEdge(p) in ours:
+                        waiting.add(ours[traci.person.getNextEdge(p)])
+        if waiting:  # people waiting to cross get the walk interval and their crossing time
+            longest = max(lay.crossings[i][1] for i in waiting)
+            sig.next_decision = max(sig.next_decision, now + WALK_S + longest / WALK_MPS)
+
+    def transition(self, traci: Any, sig: _Signal, nxt: int) -> list[tuple[str, float]]:
+        """The clearance, after a pedestrian clearance where people are on a crossing that
+        loses its green: the crossing turns red (nobody steps on) while the vehicles keep
+        theirs, for as long as crossing it takes; the crossing stays red after."""
+        steps = super().transition(traci, sig, nxt)
+        lay = self._layout[sig.tls_id]
+        cur, to = sig.states[sig.current], sig.states[nxt]
+        stop = [i for i in lay.crossings if cur[i] in "Gg" and to[i] not in "Gg"]
+        walking = self._on(traci, lay, stop)
+        if not walking:
+            return steps
+        red = lambda state: "".join("r" if i in stop else c for i, c in enumerate(state))
+        return [(red(cur), max(lay.crossings[i][1] for i in walking) / WALK_MPS)] + [(red(s), d) for s, d in steps]
 
     def _vehicles(self, traci: Any, lane_id: str, now: float) -> list:
         """(distance to the lane's end, speed, route, route index) of its vehicles."""
@@ -320,8 +341,6 @@ class MpcController(MaxPressureController):
         """Minus each candidate's delay over the horizon; None for a phase with no
         vehicle to serve."""
         lay = self._layout[sig.tls_id]
-        if self._walking(traci, lay, sig.current):  # never cut short whom the green lets cross
-            return [0.0 if p == sig.current else None for p in range(len(sig.states))]
         app = self.approach(traci, lay, now)
         blocked = [any(jammed.get(o, False) for o in outs) for outs in lay.out_lanes]
         wanted = {m for movs in app.movement for m in movs if not blocked[m]}
