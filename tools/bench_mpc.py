@@ -53,7 +53,7 @@ def one(work: Path, name: str, runs: int) -> dict:
     if not (rep / "report.json").is_file():
         info = RunDir(run).load()
         validate(run, rep, runs=runs, baselines=BASELINES, workers=2, progress=False,
-                 extra_plans=[mpc.prepare(info, None)])
+                 extra_plans=[mpc.prepare(info)])
     summary = json.loads((base / "import.log").read_text().splitlines()[0])
     r = json.loads((rep / "report.json").read_text())
     pol = {}

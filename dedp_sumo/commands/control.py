@@ -131,7 +131,7 @@ def _plan(info, scenario, work: Path, controller: str):
     if controller == "auto":
         controller = "mpc" if mpc.applies(info) else "policy"
     if controller == "mpc":
-        return mpc.prepare(info, scenario)
+        return mpc.prepare(info)
     if controller == "value":
         if not value_control.applies(info):
             raise ConfigError(f"{info.run_dir}: --controller value needs a run that optimized signals "

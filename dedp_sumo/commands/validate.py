@@ -176,7 +176,7 @@ def validate(
         if value_control.applies(info):
             plans.append(value_control.prepare(info, scenario, work / "value_control"))
         if mpc.applies(info):
-            plans.append(mpc.prepare(info, scenario))
+            plans.append(mpc.prepare(info))
     plans.extend(extra_plans)
     order = [p.policy for p in plans]
     if len(set(order)) != len(order):

@@ -32,10 +32,10 @@ first, for as long as crossing it takes, before any conflicting vehicle gets gre
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Any, Sequence
 
 from dedp_sumo.errors import ConfigError
+from dedp_sumo.importers.sumo import LANE_SATURATION_VPS
 from dedp_sumo.replay.max_pressure import JAM_SPACING_M, MaxPressureController, MaxPressureSpec, _Signal
 from dedp_sumo.replay.plan import ReplayPlan, Scenario
 
@@ -43,8 +43,6 @@ POLICY_NAME = "dedp_mpc"
 HALTED_MPS = 0.1
 #: a pedestrian phase lasts at least the walk interval plus the crossing at walking speed (HCM)
 WALK_S, WALK_MPS = 7.0, 1.2
-#: the model's discharge at a stop line without a model to read it from (importers/sumo.py)
-DEFAULT_HEADWAY_S = 2.0
 
 
 @dataclass(frozen=True)
@@ -54,13 +52,14 @@ class MpcSpec:
     horizon_s: float = 60.0
     #: saturation headway per incoming edge (s per vehicle and lane), from the model
     headways: tuple[tuple[str, float], ...] = ()
-    headway_s: float = DEFAULT_HEADWAY_S
-    #: the model's startup lost time (inference/signal_timing.py)
+    #: where the model gives none: the importer's saturation flow
+    headway_s: float = 1.0 / LANE_SATURATION_VPS
+    #: prepare() passes the model's (inference/signal_timing.py STARTUP_LOST_S)
     lost_time_s: float = 1.1
     gap_s: float = 2.0
     max_green_s: float = 60.0
     terminal_s: float = 20.0
-    #: decide every second after 5 s of green (benchmarks/README.md#grid_mpcjson)
+    #: decide every second after 5 s of green (docs/signals.md#rolling-horizon-dedp_mpc)
     decisions: MaxPressureSpec = field(default_factory=lambda: MaxPressureSpec(min_green_s=5.0, decision_s=1.0))
 
     def __post_init__(self):
@@ -373,7 +372,7 @@ def applies(info) -> bool:
     return bool(info.model.signals)
 
 
-def prepare(info, scenario: Scenario, work_dir: Path | None = None) -> ReplayPlan:
+def prepare(info) -> ReplayPlan:
     """``dedp_mpc``: the run's routes and departures (routes.rou.xml, where it wrote
     them), with every traffic light driven by the rolling-horizon controller."""
     from dedp_sumo.inference.signal_timing import STARTUP_LOST_S
