@@ -14,7 +14,7 @@ PHASES = (SignalPhase("Gr", 27, 5, 60), SignalPhase("yr", 3, 3, 3), SignalPhase(
 
 
 def corridor(kinds=("static",) * 4, offsets=(0.0, 0.0, 0.0, 7.0), through=5, spacing=0.0, side_every=None,
-             steps=20):
+             steps=20, phases=(PHASES,) * 4):
     """w -J0-> x (150 m) -J1-> y (200 m) -J2-> z (100 m) -J3-> e at 10 m/s, with
     ``through`` vehicles along it every ``spacing`` s and side streets s0..s3 joining
     in each signal's second phase (a vehicle every ``side_every`` s while the through
@@ -25,7 +25,7 @@ def corridor(kinds=("static",) * 4, offsets=(0.0, 0.0, 0.0, 7.0), through=5, spa
     links += [link(f"s{j}", 100, 10.0, 1.0, storage=100) for j in range(4)]
     signals, mv = [], []
     for j, (a, b) in enumerate(main):
-        signals.append(SignalPlan(f"J{j}", "0", offsets[j], PHASES, kind=kinds[j],
+        signals.append(SignalPlan(f"J{j}", "0", offsets[j], phases[j], kind=kinds[j],
                                   links=((a, b, 0, 0), (f"s{j}", b, 0, 0))))
         mv += [RawMovement(a, b, signal=j, phases=(0,)), RawMovement(f"s{j}", b, signal=j, phases=(2,))]
     signals.append(SignalPlan("K", "0", 3.0, PHASES, links=(("k", "k2", 0, 0),)))
@@ -85,7 +85,7 @@ def test_the_search_keeps_the_wave_along_a_one_way_corridor():
     assert search["offsets"] == "forward"
     at = search["offset_values"][search["factors"].index(search["chosen"])]
     assert at["forward"] - at["own"] > 5 * search["margin"] and at["forward"] > at["backward"]
-    cycle = search["chosen"] * 54.0 + 6.0
+    cycle = search["chosen_factors"][0] * 54.0 + 6.0
     offsets = OFFSET_PARAM_S * opt.policy.off.detach().numpy()
     assert offsets[:4] == pytest.approx(np.mod([0.0, 15.0, 35.0, 45.0], cycle), abs=1e-4)
     assert offsets[4] == 0.0  # K: no neighbour, no move
@@ -93,6 +93,29 @@ def test_the_search_keeps_the_wave_along_a_one_way_corridor():
     resumed = EPOptimizer(m, cfg)
     resumed.load_state_dict(opt.state_dict())
     assert not resumed.policy.off.requires_grad
+
+
+def test_programs_of_different_cycles_get_one_common_cycle_length():
+    """The corridor's wave under programs of 60 and 114 s cycles: no common factor
+    gives them one cycle, so no offsets make a wave; a common cycle length does, and the
+    search takes one, each program's greens scaled to fill it."""
+    from dedp_sumo.optim.driver import CYCLE_LENGTHS_S, EPOptimizer, OptimizeConfig
+
+    long = tuple(SignalPhase(p.state, 2 * p.duration_s if "G" in p.state else p.duration_s, p.min_dur_s, 120)
+                 for p in PHASES)
+    m = corridor(offsets=(0.0,) * 4, through=200, spacing=3.0, side_every=20.0, steps=200,
+                 phases=(PHASES, long, PHASES, long))
+    assert [sp.cycle_s for sp in m.signals[:4]] == [60.0, 114.0, 60.0, 114.0]
+    opt = EPOptimizer(m, OptimizeConfig(controls=("cycles",), signal_timing="cycle", epochs=0, inference="meanfield"))
+    opt.search_cycles()
+    search = opt.cycle_search
+    assert {f"{c:g} s" for c in CYCLE_LENGTHS_S} <= set(search["factors"])
+    assert isinstance(search["chosen"], str) and search["offsets"] != "own", search
+    length = float(search["chosen"].split()[0])
+    cycles = [f * (sp.cycle_s - 6.0) + 6.0 for f, sp in zip(search["chosen_factors"], m.signals[:4])]
+    assert cycles == pytest.approx([length] * 4)
+    values = dict(zip(search["factors"], search["values"]))
+    assert values[search["chosen"]] > max(v for k, v in values.items() if not isinstance(k, str)) + search["margin"]
 
 
 def test_the_two_way_pattern_wins_among_patterns_the_model_cannot_tell_apart():

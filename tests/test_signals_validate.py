@@ -134,7 +134,7 @@ def test_a_shorter_cycle_is_found_and_sumo_confirms_it(tmp_path):
     doc = json.loads((run / "run.json").read_text())
     search, fb = doc["cycle_search"], doc["fallback"]
     values = dict(zip(search["factors"], search["values"]))
-    assert search["chosen"] < 0.8 and values[search["chosen"]] > values[1.0]
+    assert max(search["chosen_factors"]) < 0.8 and values[search["chosen"]] > values[1.0]
     assert fb["fallen_back"] == [] and (run / "signals.add.xml").is_file()
     rep = validate(run, tmp_path / "report", runs=SEEDS, baselines=("original",), workers=2, closed_loop=True,
                    progress=False).report

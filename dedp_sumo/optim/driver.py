@@ -172,17 +172,22 @@ def seed_everything(seed: int) -> None:
 #: common factors on every program's green time that search_cycles values (1: the
 #: programs' own); the grid's 84 s of green in a 90 s cycle become 14-174 s cycles
 CYCLE_FACTORS = (0.1, 0.15, 0.2, 0.27, 0.35, 0.45, 0.6, 0.8, 1.0, 1.25, 1.6, 2.0)
+#: common cycle lengths it values too, each program's greens scaled to fill the cycle
+#: it sets: where the programs' cycles differ, no common factor gives them one cycle
+CYCLE_LENGTHS_S = (30.0, 45.0, 60.0, 75.0, 90.0, 120.0, 150.0)
 
 
-def choose_cycle_factor(values: dict[float, float], tie: float) -> float:
-    """The factor nearest 1 (the programs' own cycles) among those valued within
-    ``tie`` of the best.  Gains under the fallback's margin are what SUMO's seeds cannot
-    tell apart either (optim/fallback.py), so among them the least change from the
-    engineered program is kept: the shortest of cycles the model values alike can cost
-    SUMO more stops and starts than the model sees (inference/signal_timing.py)."""
+def choose_cycle_factor(values: dict, tie: float, change: dict | None = None):
+    """The candidate nearest the programs' own cycles among those valued within ``tie``
+    of the best; ``change[k]`` is candidate k's distance from them (default: a common
+    factor k's ``|log k|``).  Gains under the fallback's margin are what SUMO's seeds
+    cannot tell apart either (optim/fallback.py), so among them the least change from
+    the engineered program is kept: the shortest of cycles the model values alike can
+    cost SUMO more stops and starts than the model sees (inference/signal_timing.py)."""
+    change = change or {f: abs(math.log(f)) for f in values}
     top = max(values.values())
     close = [f for f, v in values.items() if v >= top - tie]
-    return min(close, key=lambda f: (abs(math.log(f)), -values[f]))
+    return min(close, key=lambda f: (change[f], -values[f], isinstance(f, str)))
 
 
 def choose_offsets(values: dict[str, float], tie: float) -> str:
@@ -266,10 +271,11 @@ class EPOptimizer:
     # -- improvement -------------------------------------------------------------
     @torch.no_grad()
     def search_cycles(self) -> None:
-        """Cut or stretch every program's green time by one common factor, and try the
-        progression offsets at each (optim/coordination.py): the CYCLE_FACTORS (within
-        each signal's bounds) are valued in the model, and of those within the fallback
-        margin of the best the one nearest 1 (the programs' own) is kept, with the
+        """Cut or stretch every program's green time by one common factor, or to one
+        common cycle length, and try the progression offsets at each
+        (optim/coordination.py): the CYCLE_FACTORS and CYCLE_LENGTHS_S (within each
+        signal's bounds) are valued in the model, and of those within the fallback
+        margin of the best the one nearest the programs' own cycles is kept, with the
         programs' own offsets unless a pattern gains more than the margin there.  Under
         cycle timing the model sees the red time a long cycle costs and the lost time a
         short one costs, but not through a gradient (see TablePolicy)."""
@@ -280,10 +286,18 @@ class EPOptimizer:
         fixed = np.array([sp.cycle_s for sp in self.model.signals]) - greens
         own = np.array([sp.offset_s for sp in self.model.signals])
         progression = Progression.of(self.model)
-        plans: dict[float, dict[str, float]] = {}
-        shifts: dict[float, dict[str, torch.Tensor]] = {}
-        for f in CYCLE_FACTORS:
-            scale = torch.full_like(pol.cyc, f).clamp(min=c.cycle_lo, max=c.cycle_hi)
+        # per signal: the factor of each candidate, common factors and common cycle lengths
+        scales = {f: torch.full_like(pol.cyc, f) for f in CYCLE_FACTORS}
+        g = torch.as_tensor(greens, dtype=pol.cyc.dtype, device=pol.cyc.device)
+        fx = torch.as_tensor(fixed, dtype=pol.cyc.dtype, device=pol.cyc.device)
+        for length in CYCLE_LENGTHS_S:
+            scales[f"{length:g} s"] = torch.where(g > 0, (length - fx) / g.clamp(min=1e-9), torch.ones_like(g))
+        scales = {k: v.clamp(min=c.cycle_lo, max=c.cycle_hi) for k, v in scales.items()}
+        free = (c.cycle_hi > c.cycle_lo).cpu().numpy()
+        change = {k: float(np.abs(np.log(v.cpu().numpy()[free])).mean()) if free.any() else 0.0 for k, v in scales.items()}
+        plans: dict[object, dict[str, float]] = {}
+        shifts: dict[object, dict[str, torch.Tensor]] = {}
+        for f, scale in scales.items():
             pol.cyc.copy_(scale)
             patterns = progression.offsets(scale.cpu().numpy() * greens + fixed)
             # a pattern that moves no signal (a lone signal, adaptive ones) is the own plan
@@ -297,13 +311,15 @@ class EPOptimizer:
         values = {f: max(v.values()) for f, v in plans.items()}
         best = max(values, key=lambda f: (values[f], f == 1.0))
         tie = margin(self, reference=values[best])
-        chosen = choose_cycle_factor(values, tie)
+        chosen = choose_cycle_factor(values, tie, change)
         at = plans[chosen]
         pattern = "own" if at["own"] >= values[best] - tie else choose_offsets(at, tie)
-        pol.cyc.copy_(torch.full_like(pol.cyc, chosen).clamp(min=c.cycle_lo, max=c.cycle_hi))
+        pol.cyc.copy_(scales[chosen])
         pol.off.copy_(shifts[chosen][pattern])
+        # candidates: common factors (numbers) and common cycle lengths ("60 s")
         self.cycle_search = {"factors": list(values), "values": list(values.values()), "best": best, "margin": tie,
-                             "chosen": chosen, "offset_values": [plans[f] for f in values], "offsets": pattern}
+                             "chosen": chosen, "chosen_factors": [float(x) for x in scales[chosen].cpu().numpy()],
+                             "offset_values": [plans[f] for f in values], "offsets": pattern}
         self._keep_pattern()
 
     def _keep_pattern(self) -> None:
