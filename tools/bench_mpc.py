@@ -8,7 +8,8 @@ Scenarios: the bundled ``grid``; from ``$SUMO_HOME/tools/game`` as shipped, ``cr
 (one junction), ``corridor`` (three lights in a row), ``fkk_in`` (Ingolstadt, OSM) and
 ``square`` (12 lights), whose own programs never switch (they are games: the player
 switches the lights); and ``drt_city`` (an OSM city with 15 actuated lights, an hour of
-``randomTrips.py`` trips; tools/bench_osm.py).  Each is imported with the defaults
+``randomTrips.py`` trips; tools/bench_osm.py); and ``A10KW`` (an OSM motorway junction
+whose 2 lights never switch, half an hour).  Each is imported with the defaults
 but ``--step auto``, evaluated with its own programs (``optimize --epochs 0
 --confirm-runs 0``), and replayed by ``validate`` with ``original``, ``webster``
 (``tlsCycleAdaptation.py``), ``actuated``, ``delay_based``, ``max_pressure``, ``dedp``
@@ -32,7 +33,7 @@ sys.path.insert(0, str(ROOT))
 SCENARIOS = {"grid": lambda work: ROOT / "networks" / "grid" / "grid.sumocfg",
              "cross": lambda work: GAME / "cross.sumocfg", "corridor": lambda work: GAME / "corridor.sumocfg",
              "fkk_in": lambda work: GAME / "fkk_in.sumocfg", "square": lambda work: GAME / "square.sumocfg",
-             "drt_city": drt_city}
+             "drt_city": drt_city, "A10KW": lambda work: GAME / "A10KW.sumocfg"}
 BASELINES = ("original", "webster", "actuated", "delay_based", "max_pressure")
 
 
