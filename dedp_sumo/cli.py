@@ -144,7 +144,14 @@ def main(argv: Sequence[str] | None = None) -> int:
             warning = model.resolution_warning()
             if warning:
                 print(warning, file=sys.stderr)
-            from dedp_sumo.model.webster import replaced
+            from dedp_sumo.model.webster import replaced, unserved
+
+            stuck = unserved(model)
+            if stuck:
+                names = ", ".join(f"{tl}: {a} -> {b}" for tl, a, b in stuck[:5]) + (", ..." if len(stuck) > 5 else "")
+                print(f"{args.output}: {len(stuck)} movement(s) with demand get green in no phase of their traffic light's "
+                      f"program ({names}); their vehicles wait for ever, in the model and in SUMO, whatever the timing: "
+                      f"add a phase that serves them (netedit), or route the demand elsewhere", file=sys.stderr)
 
             if replaced(model):
                 cycles = [sp.cycle_s for sp in replaced(model)]

@@ -15,7 +15,8 @@ import pytest
 
 from conftest import REPO, run_cli, sumo_env
 from dedp_sumo.model.core import SignalPhase
-from dedp_sumo.model.webster import PROGRAM_ID, movement_flows, never_switches, replace_never_switching, webster_program
+from dedp_sumo.model.webster import (PROGRAM_ID, movement_flows, never_switches, replace_never_switching, unserved,
+                                     webster_program)
 from models import signal_model
 
 
@@ -34,6 +35,21 @@ def test_a_program_never_switches_when_one_green_outlasts_the_horizon():
     assert not never_switches(dataclasses.replace(_stuck(m).signals[0], kind="actuated"), 600.0)
     one_green = dataclasses.replace(m.signals[0], phases=(SignalPhase("GG", 10_000, 5, 10_000),))
     assert not never_switches(one_green, 600.0)  # nothing to switch to
+
+
+def test_a_movement_no_green_phase_serves_is_named():
+    m = signal_model(n_a=40, n_b=20, steps=60, step_s=10.0)
+    assert unserved(m) == []
+    sp = m.signals[0]
+    # approach b's green becomes red: its 20 vehicles have no phase left
+    red_b = tuple(dataclasses.replace(p, state=p.state.replace("G", "r")) if i == 2 else p for i, p in enumerate(sp.phases))
+    moves = [e for e in m.events if e.kind == "move" and e.signal == 0 and 2 in e.phases]
+    assert moves
+    blocked = dataclasses.replace(m, signals=(dataclasses.replace(sp, phases=red_b),),
+                                  events=tuple(dataclasses.replace(e, phases=tuple(k for k in e.phases if k != 2))
+                                               if e in moves else e for e in m.events))
+    names = {(tl, a) for tl, a, _b in unserved(blocked)}
+    assert names == {(sp.id, m.locations[e.src].source_id) for e in moves}
 
 
 def test_webster_times_the_phases_from_the_demand():
@@ -103,3 +119,24 @@ while traci.simulation.getTime() < 300:
 print("PHASES " + json.dumps({t: [traci.trafficlight.getProgram(t), len(p)] for t, p in seen.items()}))
 traci.close()
 """
+
+
+@pytest.mark.sumo
+def test_import_names_a_movement_that_no_phase_serves(tmp_path, capsys):
+    from test_signals_validate import _crossing
+
+    cfg = _crossing(tmp_path, we_vph=300, ns_vph=200, demand_s=300, end_s=300)
+    net = ET.parse(tmp_path / "cross.net.xml").getroot()
+    phases = net.find("tlLogic").findall("phase")
+    # a program that repeats the second green and its yellow: the first green's movements get none
+    keep = [phases[2], phases[3]] * 2
+    (tmp_path / "one_green.add.xml").write_text(
+        '<additional><tlLogic id="C" type="static" programID="half" offset="0">'
+        + "".join(f'<phase duration="{p.get("duration")}" state="{p.get("state")}"/>' for p in keep)
+        + "</tlLogic></additional>\n")
+    text = cfg.read_text().replace("</input>", '<additional-files value="one_green.add.xml"/></input>')
+    cfg.write_text(text)
+    rc, _, err = run_cli(["import-network", cfg, "--step", "5", "-o", tmp_path / "m.json.gz"], capsys)
+    assert rc == 0, err
+    line = next(l for l in err.splitlines() if "get green in no phase" in l)
+    assert "1 movement(s)" in line and "add a phase that serves them" in line, line

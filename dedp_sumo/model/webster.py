@@ -106,5 +106,19 @@ def replace_never_switching(model: Model) -> Model:
     return dataclasses.replace(model, signals=tuple(signals))
 
 
+def unserved(model: Model) -> list[tuple[str, str, str]]:
+    """(light, from link, to link) of every signalised movement with modelled demand that
+    no green phase of its light's program serves: its vehicles would wait for ever, in
+    the model and in SUMO, whatever the timing."""
+    flows = movement_flows(model)
+    out = []
+    for e, ev in enumerate(model.events):
+        if ev.kind == "move" and ev.signal >= 0 and flows[e] > 0:
+            if not set(ev.phases) & set(model.signals[ev.signal].green_phases):
+                out.append((model.signals[ev.signal].id, model.locations[ev.src].source_id,
+                            model.locations[ev.dst].source_id))
+    return out
+
+
 def replaced(model: Model) -> tuple[SignalPlan, ...]:
     return tuple(sp for sp in model.signals if sp.program_id == PROGRAM_ID)
