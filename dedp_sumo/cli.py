@@ -144,7 +144,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             warning = model.resolution_warning()
             if warning:
                 print(warning, file=sys.stderr)
-            from dedp_sumo.model.webster import replaced, unserved
+            from dedp_sumo.model.webster import added_phases, replaced, unserved
 
             stuck = unserved(model)
             if stuck:
@@ -152,10 +152,18 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"{args.output}: {len(stuck)} movement(s) with demand get green in no phase of their traffic light's "
                       f"program ({names}); their vehicles wait for ever, in the model and in SUMO, whatever the timing: "
                       f"add a phase that serves them (netedit), or route the demand elsewhere", file=sys.stderr)
-
-            if replaced(model):
-                cycles = [sp.cycle_s for sp in replaced(model)]
-                ids = ", ".join(sp.id for sp in replaced(model)[:5]) + (", ..." if len(replaced(model)) > 5 else "")
+            added = added_phases(model)
+            if added:
+                names = ", ".join(f"{tl}: {a}" for tl, a in added[:5]) + (", ..." if len(added) > 5 else "")
+                print(f"{args.output}: {len(added)} approach(es) with demand get green in no phase of their traffic light's "
+                      f"program ({names}); the model adds a phase for each, in which that approach alone is green, "
+                      f"times those programs by Webster's plan, and optimize starts from and writes them; to keep your "
+                      f"own phases instead, add one that serves them (netedit)", file=sys.stderr)
+            fixed = {tl for tl, _a in added}
+            stuck_programs = [sp for sp in replaced(model) if sp.id not in fixed]
+            if stuck_programs:
+                cycles = [sp.cycle_s for sp in stuck_programs]
+                ids = ", ".join(sp.id for sp in stuck_programs[:5]) + (", ..." if len(stuck_programs) > 5 else "")
                 print(f"{args.output}: {len(cycles)} traffic light program(s) never switch within the horizon ({ids}); the "
                       f"model runs Webster plans for the demand instead (cycles {min(cycles):g}-{max(cycles):g} s), which "
                       f"optimize starts from and writes", file=sys.stderr)

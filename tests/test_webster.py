@@ -15,8 +15,8 @@ import pytest
 
 from conftest import REPO, run_cli, sumo_env
 from dedp_sumo.model.core import SignalPhase
-from dedp_sumo.model.webster import (PROGRAM_ID, movement_flows, never_switches, replace_never_switching, unserved,
-                                     webster_program)
+from dedp_sumo.model.webster import (ADDED_PHASE, PROGRAM_ID, added_phases, movement_flows, never_switches,
+                                     replace_never_switching, serve_unserved, unserved, webster_program)
 from models import signal_model
 
 
@@ -37,19 +37,48 @@ def test_a_program_never_switches_when_one_green_outlasts_the_horizon():
     assert not never_switches(one_green, 600.0)  # nothing to switch to
 
 
-def test_a_movement_no_green_phase_serves_is_named():
-    m = signal_model(n_a=40, n_b=20, steps=60, step_s=10.0)
-    assert unserved(m) == []
+def _blocked(m):
+    """``m`` with approach b's green turned red: its movements have no phase left."""
     sp = m.signals[0]
-    # approach b's green becomes red: its 20 vehicles have no phase left
     red_b = tuple(dataclasses.replace(p, state=p.state.replace("G", "r")) if i == 2 else p for i, p in enumerate(sp.phases))
     moves = [e for e in m.events if e.kind == "move" and e.signal == 0 and 2 in e.phases]
     assert moves
     blocked = dataclasses.replace(m, signals=(dataclasses.replace(sp, phases=red_b),),
                                   events=tuple(dataclasses.replace(e, phases=tuple(k for k in e.phases if k != 2))
                                                if e in moves else e for e in m.events))
+    return blocked, moves
+
+
+def test_a_movement_no_green_phase_serves_is_named():
+    m = signal_model(n_a=40, n_b=20, steps=60, step_s=10.0)
+    assert unserved(m) == []
+    blocked, moves = _blocked(m)
     names = {(tl, a) for tl, a, _b in unserved(blocked)}
-    assert names == {(sp.id, m.locations[e.src].source_id) for e in moves}
+    assert names == {(m.signals[0].id, m.locations[e.src].source_id) for e in moves}
+
+
+def test_an_unserved_approach_gets_a_phase_of_its_own():
+    m = signal_model(n_a=40, n_b=20, steps=60, step_s=10.0)
+    assert serve_unserved(m) is m
+    blocked, moves = _blocked(m)
+    out = serve_unserved(blocked)
+    assert unserved(out) == [] and out.signals[0].program_id == PROGRAM_ID
+    b = {blocked.locations[e.src].source_id for e in moves}
+    assert added_phases(out) == [(m.signals[0].id, a) for a in sorted(b)]
+    sp, old = out.signals[0], blocked.signals[0]
+    # the old phases keep their states; then the approach's green, its yellow and all-red
+    assert [p.state for p in sp.phases[:len(old.phases)]] == [p.state for p in old.phases]
+    green, yellow, red = sp.phases[len(old.phases):]
+    links = sp.links
+    assert all((c == "G") == (links[i][0] in b) for i, c in enumerate(green.state)) and "G" in green.state
+    assert yellow.state == green.state.replace("G", "y") and set(red.state) == {"r"}
+    assert green.name.startswith(ADDED_PHASE) and (yellow.duration_s, red.duration_s) == (3.0, 2.0)
+    # the approach's movements are green in it, the others are not; Webster times it
+    k = len(old.phases)
+    for e, ev in enumerate(out.events):
+        if ev.kind == "move" and ev.signal == 0:
+            assert (k in ev.phases) == (out.locations[ev.src].source_id in b)
+    assert 30 - 0.5 <= sp.cycle_s <= 150.5 and green.duration_s >= 5.0
 
 
 def test_webster_times_the_phases_from_the_demand():
@@ -122,10 +151,10 @@ traci.close()
 
 
 @pytest.mark.sumo
-def test_import_names_a_movement_that_no_phase_serves(tmp_path, capsys):
+def test_an_approach_no_phase_serves_gets_one_that_sumo_runs(tmp_path, capsys):
     from test_signals_validate import _crossing
 
-    cfg = _crossing(tmp_path, we_vph=300, ns_vph=200, demand_s=300, end_s=300)
+    cfg = _crossing(tmp_path, we_vph=300, ns_vph=200, demand_s=300, end_s=600)
     net = ET.parse(tmp_path / "cross.net.xml").getroot()
     phases = net.find("tlLogic").findall("phase")
     # a program that repeats the second green and its yellow: the first green's movements get none
@@ -134,9 +163,29 @@ def test_import_names_a_movement_that_no_phase_serves(tmp_path, capsys):
         '<additional><tlLogic id="C" type="static" programID="half" offset="0">'
         + "".join(f'<phase duration="{p.get("duration")}" state="{p.get("state")}"/>' for p in keep)
         + "</tlLogic></additional>\n")
-    text = cfg.read_text().replace("</input>", '<additional-files value="one_green.add.xml"/></input>')
-    cfg.write_text(text)
+    cfg.write_text(cfg.read_text().replace("</input>", '<additional-files value="one_green.add.xml"/></input>'))
     rc, _, err = run_cli(["import-network", cfg, "--step", "5", "-o", tmp_path / "m.json.gz"], capsys)
     assert rc == 0, err
     line = next(l for l in err.splitlines() if "get green in no phase" in l)
-    assert "1 movement(s)" in line and "add a phase that serves them" in line, line
+    assert "1 approach(es)" in line and "(C: NC)" in line and "adds a phase" in line, line
+    run = tmp_path / "run"
+    rc, _, err = run_cli(["optimize", tmp_path / "m.json.gz", "--controls", "signals", "--epochs", "0", "--no-progress",
+                          "-o", run], capsys)
+    assert rc == 0, err
+    text = (run / "signals.add.xml").read_text()
+    assert "Webster's plans for the demand for 1 light(s)" in text
+    states = [p.get("state") for p in ET.parse(run / "signals.add.xml").getroot().iter("phase")]
+    assert states[4:] == ["GGGrrrrrrrrr", "yyyrrrrrrrrr", "rrrrrrrrrrrr"], states
+    # in SUMO the north-south flow (17 vehicles) now gets through; under the program almost none does
+    arrived = {}
+    for name, extra in (("own", []), ("written", ["-a", str(run / "signals.add.xml")])):
+        out = tmp_path / f"{name}.tripinfo.xml"
+        subprocess.run(["sumo", "-c", str(cfg), *extra, "--tripinfo-output", str(out), "--no-step-log", "true",
+                        "--no-warnings", "true"], env=sumo_env(), check=True, capture_output=True, timeout=300)
+        arrived[name] = sum(t.get("id").startswith("ns") for t in ET.parse(out).getroot().iter("tripinfo"))
+    assert arrived["own"] <= 2 and arrived["written"] >= 15, arrived
+    # so does dedp_mpc, which installs the program with the added phase
+    out = tmp_path / "mpc.tripinfo.xml"
+    rc, _, err = run_cli(["control", run, "--", "--tripinfo-output", out, "--no-step-log", "true"], capsys)
+    assert rc == 0, err
+    assert sum(t.get("id").startswith("ns") for t in ET.parse(out).getroot().iter("tripinfo")) >= 15

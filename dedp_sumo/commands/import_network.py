@@ -11,7 +11,7 @@ from dedp_sumo.filenames import relative_to
 from dedp_sumo.importers.safexml import root_tag
 from dedp_sumo.model.core import Model
 from dedp_sumo.model.io import save_model
-from dedp_sumo.model.webster import replace_never_switching
+from dedp_sumo.model.webster import replace_never_switching, serve_unserved
 
 
 def detect_format(source: Path) -> str:
@@ -54,8 +54,9 @@ def import_network(
         if not isinstance(step_s, (int, float)) or not step_s > 0:
             raise ConfigError(f"--step {step_s}: the time step must be positive seconds or auto")
         model = _import(Path(source), plans, routes, begin_s, end_s, float(step_s), sample_factor, route_choice, routing)
-    # a program that never switches cannot be retimed: the model runs Webster's instead
-    model = dataclasses.replace(replace_never_switching(model), road_cells=bool(road_cells))
+    # a program that never switches, or never serves some demand, cannot be retimed into
+    # one that works: the model runs Webster's instead (with a phase for that demand)
+    model = dataclasses.replace(replace_never_switching(serve_unserved(model)), road_cells=bool(road_cells))
     if model.sumo_config and os.path.isabs(model.sumo_config):
         # the model file names its scenario relative to itself (Model.sumo_config)
         model = dataclasses.replace(model, sumo_config=os.path.relpath(model.sumo_config, Path(output).resolve().parent))

@@ -328,7 +328,7 @@ def _write_sumo_files(opt, rd: RunDir, model_file: str, decision, tables: dict, 
             scale, shift = (None if a is None else np.asarray(a)[keep] for a in (scale, shift))
         write_signal_programs(sig_model, green, tables["signal_interval_s"], rd.file(SIGNALS), scale, shift,
                               why=_signals_note(decision, kept_own, [model.signals[i].id for i in sorted(adaptive)],
-                                                confirmation))
+                                                confirmation, _programs_run(model)))
         written.append(SIGNALS)
     if trips and ("departures" in opt.config.controls or "routes" in opt.config.controls) and model.agents:
         # the route file carries departures and routes; it is left out when every
@@ -344,15 +344,28 @@ def _write_sumo_files(opt, rd: RunDir, model_file: str, decision, tables: dict, 
     return written, omitted
 
 
-def _signals_note(decision, kept_own: bool, adaptive: list[str], confirmation: Confirmation | None = None) -> str:
+def _programs_run(model) -> str:
+    """What the model runs without learned signals: the scenario's programs, or those
+    with Webster's plans where they never switch or leave demand unserved."""
+    from dedp_sumo.model.webster import replaced
+
+    ids = [sp.id for sp in replaced(model)]
+    if not ids:
+        return "the scenario's own programs"
+    return (f"the scenario's own programs but Webster's plans for the demand for {len(ids)} light(s) whose programs "
+            f"never switch or serve no phase to some of it ({', '.join(ids[:5])}{', ...' if len(ids) > 5 else ''})")
+
+
+def _signals_note(decision, kept_own: bool, adaptive: list[str], confirmation: Confirmation | None = None,
+                  own: str = "the scenario's own programs") -> str:
     """The comment at the top of ``signals.add.xml``: whose programs it holds, and why."""
     if kept_own and confirmation is not None and confirmation.refuted:
-        note = (f"the scenario's own programs, kept: {confirmation.reason} "
+        note = (f"{own}, kept: {confirmation.reason} "
                 f"(the model predicted a gain; run.json confirm)")
     elif kept_own:
         gains = ", ".join(f"{k} {decision.per_kind[k]['gain']:.4g}" for k in decision.fallen_back if k in ("signals", CYCLES)
                           and k in decision.per_kind)
-        note = (f"the scenario's own programs, kept: the model predicts no gain above the margin {decision.margin:.4g} "
+        note = (f"{own}, kept: the model predicts no gain above the margin {decision.margin:.4g} "
                 f"utils ({gains}; run.json fallback)")
     else:
         note = "learned signal programs"

@@ -16,6 +16,11 @@ program's offset:
   time ``C - L_fixed`` is split in proportion to ``y`` (at least MIN_GREEN_S each).
 
 Transitions that also last hours become 3 s (yellow) and 2 s (all red).
+
+A program none of whose green phases serves a movement with modelled demand cannot be
+fixed by any timing either: :func:`serve_unserved` adds a green phase per approach of
+such movements, in which that approach alone is green (so it conflicts with no other
+vehicle or crossing), with its yellow and all-red, and times the program by Webster.
 """
 from __future__ import annotations
 
@@ -36,6 +41,8 @@ LONGEST_TRANSITION_S = 10.0
 YELLOW_S, ALL_RED_S = 3.0, 2.0
 #: programID of a replaced program (the model file shows what it runs)
 PROGRAM_ID = "dedp_webster"
+#: name prefix of a phase :func:`serve_unserved` added (then the approach's edge id)
+ADDED_PHASE = "dedp_serves "
 
 
 def never_switches(sp: SignalPlan, horizon_s: float) -> bool:
@@ -122,3 +129,58 @@ def unserved(model: Model) -> list[tuple[str, str, str]]:
 
 def replaced(model: Model) -> tuple[SignalPlan, ...]:
     return tuple(sp for sp in model.signals if sp.program_id == PROGRAM_ID)
+
+
+def _served_alone(sp: SignalPlan, approach: str) -> tuple[SignalPhase, ...]:
+    """A green for every connection of ``approach`` and red for all else, then its
+    yellow and all-red; preceded by a yellow where the program ends on a green."""
+    n = len(sp.phases[0].state)
+    green = "".join("G" if i < len(sp.links) and sp.links[i][0] == approach else "r" for i in range(n))
+    out = []
+    last = sp.phases[-1]
+    if last.is_green:
+        y = "".join("y" if c in "Gg" else "r" for c in last.state)
+        out.append(SignalPhase(y, YELLOW_S, YELLOW_S, YELLOW_S))
+    name = ADDED_PHASE + approach
+    out.append(SignalPhase(green, MIN_GREEN_S, MIN_GREEN_S, CYCLE_MAX_S, name=name))
+    out.append(SignalPhase(green.replace("G", "y"), YELLOW_S, YELLOW_S, YELLOW_S, name=name))
+    out.append(SignalPhase("r" * n, ALL_RED_S, ALL_RED_S, ALL_RED_S, name=name))
+    return tuple(out)
+
+
+def serve_unserved(model: Model) -> Model:
+    """The model with a phase added for every approach with movements that no green
+    phase serves (:func:`unserved`), that signal's program timed by Webster's plan."""
+    stuck = unserved(model)
+    if not stuck:
+        return model
+    flows = movement_flows(model)
+    signals = list(model.signals)
+    events = list(model.events)
+    by_signal = {sp.id: i for i, sp in enumerate(signals)}
+    approaches: dict[int, list[str]] = {}
+    for tl, a, _b in stuck:
+        approaches.setdefault(by_signal[tl], [])
+        if a not in approaches[by_signal[tl]]:
+            approaches[by_signal[tl]].append(a)
+    for si, edges in approaches.items():
+        for a in edges:
+            sp = signals[si]
+            added = _served_alone(sp, a)
+            if not any(ph.is_green for ph in added):
+                continue  # the program controls no connection of that approach
+            green = len(sp.phases) + next(k for k, ph in enumerate(added) if ph.is_green)
+            signals[si] = dataclasses.replace(sp, phases=sp.phases + added)
+            for e, ev in enumerate(events):
+                if ev.signal == si and model.locations[ev.src].source_id == a:
+                    events[e] = dataclasses.replace(ev, phases=ev.phases + (green,))
+    out = dataclasses.replace(model, signals=tuple(signals), events=tuple(events))
+    for si in approaches:
+        signals[si] = webster_program(out, si, flows)
+    return dataclasses.replace(out, signals=tuple(signals))
+
+
+def added_phases(model: Model) -> list[tuple[str, str]]:
+    """(light, approach edge) of every phase :func:`serve_unserved` added."""
+    return [(sp.id, ph.name[len(ADDED_PHASE):]) for sp in model.signals for ph in sp.phases
+            if ph.is_green and ph.name.startswith(ADDED_PHASE)]

@@ -36,6 +36,7 @@ from typing import Any, Sequence
 
 from dedp_sumo.errors import ConfigError
 from dedp_sumo.importers.sumo import LANE_SATURATION_VPS
+from dedp_sumo.model.webster import PROGRAM_ID, added_phases
 from dedp_sumo.replay.max_pressure import JAM_SPACING_M, MaxPressureController, MaxPressureSpec, _Signal
 from dedp_sumo.replay.plan import ReplayPlan, Scenario
 
@@ -59,6 +60,9 @@ class MpcSpec:
     gap_s: float = 2.0
     max_green_s: float = 60.0
     terminal_s: float = 20.0
+    #: programs the model adds phases to (model/webster.py serve_unserved), installed
+    #: before the controller reads them: (tls, ((state, duration, min, max), ...))
+    programs: tuple[tuple[str, tuple[tuple[str, float, float, float], ...]], ...] = ()
     #: decide every second after 5 s of green (docs/signals.md#rolling-horizon-dedp_mpc)
     decisions: MaxPressureSpec = field(default_factory=lambda: MaxPressureSpec(min_green_s=5.0, decision_s=1.0))
 
@@ -218,6 +222,12 @@ class MpcController(MaxPressureController):
         return self._lane[l]
 
     def _signal(self, traci: Any, tls: str) -> _Signal | None:
+        phases = dict(self.mpc.programs).get(tls)
+        if phases:
+            tl = traci.trafficlight
+            logic = tl.Logic(PROGRAM_ID, 0, 0, [tl.Phase(d, st, lo, hi) for st, d, lo, hi in phases])
+            tl.setProgramLogic(tls, logic)
+            tl.setProgram(tls, PROGRAM_ID)
         sig = super()._signal(traci, tls)
         if sig is not None:
             self._layout[tls] = self._build(traci, sig)
@@ -380,7 +390,10 @@ def prepare(info) -> ReplayPlan:
     if not applies(info):
         raise ConfigError(f"{info.run_dir}: the run's model has no traffic lights; {POLICY_NAME} controls signals")
     lights = tuple(s.id for s in info.model.signals if _switchable(s))
-    spec = MpcSpec(headways=headways(info.model), lost_time_s=STARTUP_LOST_S)
+    fixed = {tl for tl, _a in added_phases(info.model)}
+    programs = tuple((sp.id, tuple((ph.state, ph.duration_s, ph.min_dur_s, ph.max_dur_s) for ph in sp.phases))
+                     for sp in info.model.signals if sp.id in fixed)
+    spec = MpcSpec(headways=headways(info.model), lost_time_s=STARTUP_LOST_S, programs=programs)
     spec = replace(spec, decisions=replace(spec.decisions, tls_ids=lights))
     routes = info.output("routes.rou.xml")
     return ReplayPlan(POLICY_NAME, route_files=(routes,) if routes is not None else None, controller=spec,
