@@ -70,10 +70,10 @@ def build_parser() -> argparse.ArgumentParser:
     imp.add_argument("--routes", type=Path, nargs="+", default=[], help="SUMO route/trip/flow files (with a .net.xml)")
     imp.add_argument("--begin", type=_time, help="simulation begin (s or HH:MM:SS); default from the .sumocfg or 0")
     imp.add_argument("--end", type=_time, help="simulation end; default from the .sumocfg or 24:00:00")
-    imp.add_argument("--step", type=_step, default=60.0,
-                     help="model time step in seconds (default 60), or 'auto': the longest of 60, 30, 20, 15, 10, 6, 5, 4, 3, "
+    imp.add_argument("--step", type=_step, default="auto",
+                     help="model time step in seconds, or 'auto' (default): the longest of 60, 30, 20, 15, 10, 6, 5, 4, 3, "
                           "2, 1 s at which the demand's trips take at most twice their free-flow time in the model (a vehicle "
-                          "crosses at most one link per step)")
+                          "crosses at most one chain of serial links per step)")
     imp.add_argument("--sample-factor", type=float, default=None,
                      help="each modelled individual stands for 1/f vehicles; capacities are scaled by f "
                           "(default: a MATSim config's qsim flowCapacityFactor, else 1)")

@@ -63,6 +63,7 @@ def test_grid_scenario_imports_through_cli(capsys, tmp_path):
     assert s["phases_per_signal"] == {f"{c}{r}": 4 for c in "ABCD" for r in range(4)}
     assert s["agents"] == n_trips == 7200
     assert s["road_links"] == 80 and s["begin_s"] == 0 and s["horizon_s"] == 3600
+    assert s["step_s"] == 20.0  # the default is --step auto (test_step_auto_is_the_longest_step_that_resolves_the_trips)
     m = load_model(out)
     assert m.sumo_config and (out.parent / m.sumo_config).resolve() == (GRID / "grid.sumocfg").resolve()
     # trips are routed: each route starts at the trip's from edge and ends at its to edge
@@ -415,7 +416,7 @@ def test_import_warns_when_the_step_cannot_resolve_the_links(tmp_path, capsys):
     """The grid's trips cross 5.4 links of 14 s each: at 60 s steps the model needs 5.4
     min for a 1.2 min trip, and import-network says so; at 10 s it does not warn."""
     cfg = GRID / "grid.sumocfg"
-    rc, out, err = run_cli(["import-network", cfg, "-o", tmp_path / "g60.json.gz"], capsys)
+    rc, out, err = run_cli(["import-network", cfg, "--step", "60", "-o", tmp_path / "g60.json.gz"], capsys)
     assert rc == 0 and "warning: a trip crosses 5.4 links" in err and "at least 5.4 min in the model against 1.2 min" in err
     assert len(err.strip().splitlines()) == 1 and "import with --step 20 (or --step auto)" in err
     rc, out, err = run_cli(["import-network", cfg, "--step", "10", "-o", tmp_path / "g10.json.gz", "--json"], capsys)
@@ -452,7 +453,7 @@ def test_optimize_repeats_the_resolution_warning(tmp_path, capsys, monkeypatch):
     # 6 support buckets (30-40 s cold) is not what is tested
     monkeypatch.setenv("DEDP_COMPILE", "0")
     model_file = tmp_path / "g60.json.gz"
-    assert run_cli(["import-network", GRID / "grid.sumocfg", "-o", model_file], capsys)[0] == 0
+    assert run_cli(["import-network", GRID / "grid.sumocfg", "--step", "60", "-o", model_file], capsys)[0] == 0
     rc, out, err = run_cli(["optimize", model_file, "--controls", "signals", "--epochs", "0", "--no-progress",
                             "-o", tmp_path / "run"], capsys)
     assert rc == 0 and err.startswith("warning: a trip crosses 5.4 links")

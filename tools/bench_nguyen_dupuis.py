@@ -107,7 +107,7 @@ def run(work: Path, runs: int, runs_dedp: int, workers: int, epochs: dict[str, i
     for choice in CHOICES:
         model = work / f"nd-{choice}.json.gz"
         if not model.is_file():
-            walls[f"import_{choice}_s"] = run_cli(["import-network", str(SCENARIO), "--route-choice", choice,
+            walls[f"import_{choice}_s"] = run_cli(["import-network", str(SCENARIO), "--step", "60", "--route-choice", choice,
                                                 "-o", str(model)], work / f"import-{choice}.log")
     base_file = work / "baselines" / "report.json"
     if not base_file.is_file():
@@ -137,7 +137,7 @@ def run(work: Path, runs: int, runs_dedp: int, workers: int, epochs: dict[str, i
         doc = json.loads((report / "report.json").read_text())
         dedp = doc["policies"]["dedp"]
         summary = json.loads(subprocess.run(
-            [sys.executable, "-m", "dedp_sumo", "import-network", str(SCENARIO), "--route-choice", choice,
+            [sys.executable, "-m", "dedp_sumo", "import-network", str(SCENARIO), "--step", "60", "--route-choice", choice,
              "-o", str(work / "summary.json"), "--json"], cwd=ROOT, capture_output=True, text=True, check=True,
             env={**os.environ, "PYTHONPATH": str(ROOT)}).stdout.strip().splitlines()[-1])
         out["dedp"][choice] = {
