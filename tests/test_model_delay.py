@@ -12,7 +12,7 @@ import pytest
 
 from dedp_sumo.model.build import RawMovement, build_model
 from dedp_sumo.model.core import Scoring, TimeGrid
-from dedp_sumo.model.delay import predicted_delay
+from dedp_sumo.model.delay import DRIVER_LOSS, driver_loss_s, predicted_delay
 from dedp_sumo.model.io import save_model
 from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
 from dedp_sumo.optim.export import policy_tables
@@ -58,12 +58,12 @@ def test_a_queue_counts_the_same_delay_where_it_waits(where):
     counts[:, d] = 4 - counts[:, o] - counts[:, a]
     planned = np.full((1, 8), 4.0)
     r = predicted_delay(m, counts, planned, np.array([departed], float))
-    assert r["delay_s"] == pytest.approx(1.5)
+    assert r["delay_s"] - r["driver_loss_s"] == pytest.approx(1.5)
     assert r["free_flow_s"] == pytest.approx(1.0) and r["vehicles"] == 4
     assert r["backlog_s"] == pytest.approx(1.5 if where == "facility" else 0.0)
     # in vehicles: at sample factor 0.25 each individual is 4 vehicles, and the mean is the same
     r4 = predicted_delay(replace(m, sample_factor=0.25), counts, planned, np.array([departed], float))
-    assert r4["delay_s"] == pytest.approx(1.5) and r4["vehicles"] == 16
+    assert r4["delay_s"] == pytest.approx(r["delay_s"]) and r4["vehicles"] == 16
 
 
 def test_the_free_flow_time_is_the_replayed_routes():
@@ -87,7 +87,7 @@ def test_one_free_link():
     delay of 0.508 s against SUMO's free flow, and no backlog."""
     r = model_delay(one_link(10, 100.0))
     by_hand = 1.0 / (1.0 - math.exp(-0.1)) - 10.0
-    assert r["delay_s"] == pytest.approx(by_hand, rel=1e-4)
+    assert r["delay_s"] - r["driver_loss_s"] == pytest.approx(by_hand, rel=1e-4)
     assert r["free_flow_s"] == pytest.approx(10.0, rel=1e-6) and abs(r["backlog_s"]) < 1e-9
 
 
@@ -97,8 +97,40 @@ def test_a_bottleneck():
     sends less than its capacity and its queue drains more slowly: at least the fluid
     delay, and the queue waits mostly at the origin (the link receives 0.5 per step)."""
     r = model_delay(one_link(20, 0.5, length=10.0))
-    assert 19.0 <= r["delay_s"] <= 1.5 * 19.0
+    assert 19.0 <= r["delay_s"] - r["driver_loss_s"] <= 1.5 * 19.0
     assert r["backlog_s"] >= 0.5 * r["delay_s"]
+
+
+def test_the_driver_loss_is_a_share_of_free_flow_by_speed():
+    """SUMO's lone cars lose 0.876 m/s at 8.33 m/s lane speed, 0.693 at 27.78 (the
+    table); between, the deficit is interpolated, beyond, held: 1 km at 10 m/s loses
+    100 s x d(10) / 10, and so on over a route."""
+    m = one_link(1, 100.0, length=1000.0, speed=10.0)
+    a = m.location_index()["link:a"]
+    d10 = np.interp(10.0, *zip(*DRIVER_LOSS))
+    assert 0.732 < d10 < 0.876
+    assert driver_loss_s(m, [a]) == pytest.approx(100.0 * d10 / 10.0)
+    assert driver_loss_s(m, [a, a]) == pytest.approx(2 * driver_loss_s(m, [a]))
+    slow = one_link(1, 100.0, length=1000.0, speed=5.0)
+    assert driver_loss_s(slow, [a]) == pytest.approx(200.0 * 0.876 / 5.0)
+    r = model_delay(m)
+    assert r["driver_loss_s"] == pytest.approx(driver_loss_s(m, [a]), rel=1e-6)
+
+
+@pytest.mark.sumo
+def test_the_driver_loss_is_sumos(tmp_path):
+    """A short run of tools/calibrate_driver_loss.py: lone cars at 13.89 m/s lose what
+    DRIVER_LOSS says, within a tenth (20 cars on 2 km, one seed)."""
+    import sys
+
+    from conftest import REPO
+
+    sys.path.insert(0, str(REPO / "tools"))
+    from calibrate_driver_loss import loss_share
+
+    r = loss_share(13.89, length=2000.0, seeds=1, vehicles=20)
+    assert r["cars"] == 20
+    assert r["speed_deficit_mps"] == pytest.approx(dict(DRIVER_LOSS)[13.89], rel=0.1)
 
 
 def test_optimize_epochs_0_evaluates_the_scenario_as_given(tmp_path, capsys):
