@@ -25,6 +25,27 @@ sys.path.insert(0, str(ROOT))
 SUMO_DELAY_S = {"own": 83.4, "forward": 70.0, "backward": 70.9, "two_way": 68.8}
 
 
+def held_stops(opt, traj) -> float:
+    """Stops per vehicle in the model: per signalised approach's last cell and step, the
+    vehicles that entered it in the step before times the share of its free-flow
+    leavers the signal or its queue held back (a prototype, not the model's delay)."""
+    import numpy as np
+
+    cmod, dt = opt.cells.model, opt.model.time.step_s
+    X = opt.cm.to_model_order(traj.mean.T).T.cpu().numpy()
+    F = traj.flows.cpu().numpy()
+    stops = 0.0
+    for s in sorted({e.src for e in cmod.events if e.kind == "move" and e.signal >= 0}):
+        loc = cmod.locations[s]
+        p_ff = min(1.0, dt / loc.free_flow_time_s) if loc.free_flow_time_s > 0 else 1.0
+        out = F[:, [i for i, e in enumerate(cmod.events) if e.src == s]].sum(1)
+        inflow = F[:, [i for i, e in enumerate(cmod.events) if e.dst == s]].sum(1)
+        demand = p_ff * X[:-1, s]
+        held = np.where(demand > 1e-9, np.clip(1.0 - out / np.maximum(demand, 1e-12), 0.0, 1.0), 0.0)
+        stops += float((inflow[:-1] * held[1:]).sum())
+    return stops / max(len(opt.model.agents), 1)
+
+
 def model_delays(model_file: Path, cycle_s: float) -> dict:
     import numpy as np
     import torch
@@ -51,7 +72,8 @@ def model_delays(model_file: Path, cycle_s: float) -> dict:
         traj = opt.evaluate()
         tables = policy_tables(opt, traj)
         d = predicted_delay(m, opt.link_counts(traj.mean), tables["planned_curve"], tables["departure_curve"])
-        out[name] = {"value": float(traj.value), "delay_s": d["delay_s"], "queue_delay_s": d["delay_s"] - d["driver_loss_s"]}
+        out[name] = {"value": float(traj.value), "delay_s": d["delay_s"], "queue_delay_s": d["delay_s"] - d["driver_loss_s"],
+                     "stops_per_vehicle": held_stops(opt, traj)}
     return out
 
 
@@ -74,7 +96,8 @@ def main(argv=None) -> int:
         model_d = {k: v["delay_s"] for k, v in delays.items()}
         by_step[step] = {"model": delays, "model_order": rank(model_d),
                          "two_way_gain_s": model_d["own"] - model_d["two_way"]}
-        print(f"--step {step}: " + ", ".join(f"{k} {v['delay_s']:.2f} s" for k, v in delays.items()), flush=True)
+        print(f"--step {step}: " + ", ".join(f"{k} {v['delay_s']:.2f} s, {v['stops_per_vehicle']:.2f} stops"
+                                             for k, v in delays.items()), flush=True)
     doc = {"figure": f"the grid's offsets at {a.cycle:g} s cycles: the model's delay per vehicle by step, against SUMO's",
            "cycle_s": a.cycle, "by_step": by_step, "sumo_delay_s": SUMO_DELAY_S, "sumo_order": rank(SUMO_DELAY_S),
            "sumo_two_way_gain_s": SUMO_DELAY_S["own"] - SUMO_DELAY_S["two_way"]}
