@@ -76,13 +76,18 @@ def one(work: Path, name: str, runs: int) -> dict:
             "fidelity": {"link_r2": fid.get("link", {}).get("r2"), "delay_s": fid.get("delay_s")}}
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def scenario_args(description: str) -> argparse.ArgumentParser:
+    """--out, --work (shared with tools/bench_never_worse.py), --runs and --scenarios."""
+    ap = argparse.ArgumentParser(description=description)
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--work", type=Path, default=ROOT / "runs" / "bench" / "mpc")
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--scenarios", default=",".join(SCENARIOS))
-    a = ap.parse_args(argv)
+    return ap
+
+
+def main(argv=None) -> int:
+    a = scenario_args(__doc__.splitlines()[0]).parse_args(argv)
     results = {}
     for name in a.scenarios.split(","):
         results[name] = one(a.work, name, a.runs)

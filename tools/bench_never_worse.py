@@ -14,13 +14,12 @@ with the per-seed pairs.  Steps whose output is in WORK are skipped.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_mpc import SCENARIOS  # noqa: E402
+from bench_mpc import SCENARIOS, scenario_args  # noqa: E402
 from benchinfo import ROOT, run_cli, write_result  # noqa: E402
 
 sys.path.insert(0, str(ROOT))
@@ -61,11 +60,7 @@ def one(work: Path, name: str, runs: int, controls: str) -> dict:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, required=True)
-    ap.add_argument("--work", type=Path, default=ROOT / "runs" / "bench" / "mpc")
-    ap.add_argument("--runs", type=int, default=5)
-    ap.add_argument("--scenarios", default=",".join(SCENARIOS))
+    ap = scenario_args(__doc__.splitlines()[0])
     ap.add_argument("--controls", default="signals")
     a = ap.parse_args(argv)
     results = {}
