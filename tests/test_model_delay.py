@@ -16,7 +16,7 @@ from dedp_sumo.model.delay import DRIVER_LOSS, driver_loss_s, predicted_delay
 from dedp_sumo.model.io import save_model
 from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
 from dedp_sumo.optim.export import policy_tables
-from models import link, trips
+from models import link, signal_model, trips
 
 
 def one_link(n, cap, *, length=100.0, speed=10.0, storage=1000.0, steps=200):
@@ -131,6 +131,26 @@ def test_the_driver_loss_is_sumos(tmp_path):
     r = loss_share(13.89, length=2000.0, seeds=1, vehicles=20)
     assert r["cars"] == 20
     assert r["speed_deficit_mps"] == pytest.approx(dict(DRIVER_LOSS)[13.89], rel=0.1)
+
+
+def test_auto_steps_keep_a_lane_at_a_light_passing_one_vehicle_a_step():
+    """The signal model's approaches pass 0.5 veh/s on one lane: below 2 s a step passes
+    less than one vehicle, and the model serves the queue at random
+    (tools/bench_signal_queue.py), so --step auto goes no finer and a finer step warns.
+    Its 10 m links at 10 m/s would otherwise ask for 1 s."""
+    short = lambda m: replace(m, locations=tuple(replace(l, length_m=10.0) if l.is_link else l for l in m.locations))
+    m = short(signal_model(n_a=10, n_b=10, steps=60, step_s=1.0))
+    assert m.signal_step_floor() == pytest.approx(2.0)
+    r = m.step_resolution()
+    assert r["signal_step_floor_s"] == pytest.approx(2.0) and r["resolving_step_s"] == 2.0
+    warning = m.resolution_warning()
+    assert warning.startswith("warning: at 1 s steps a lane at a traffic light passes less than one vehicle per step")
+    assert "--step 2" in warning
+    assert short(signal_model(n_a=10, n_b=10, steps=30, step_s=2.0)).resolution_warning() is None
+    # at a sample factor of 0.25 a lane passes 0.125 individuals a second: 8 s at least
+    assert replace(m, locations=tuple(replace(l, flow_capacity_vps=l.flow_capacity_vps / 4) if l.is_link else l
+                                      for l in m.locations)).signal_step_floor() == pytest.approx(8.0)
+    assert one_link(1, 1.0).signal_step_floor() == 0.0  # no lights, no floor
 
 
 def test_optimize_epochs_0_evaluates_the_scenario_as_given(tmp_path, capsys):

@@ -314,20 +314,40 @@ class Model:
 
         mean = lambda xs: float(sum(xs) / len(xs)) if xs else 0.0
         ff = mean([float(tff[list(r)].sum()) for r in legs])
-        fits = [s for s in STEP_LADDER if ff > 0 and model_min_s(s) <= RESOLUTION_RATIO * ff + 1e-9]
+        floor = self.signal_step_floor()
+        allowed = [s for s in STEP_LADDER if s >= floor - 1e-9] or [STEP_LADDER[0]]
+        fits = [s for s in allowed if ff > 0 and model_min_s(s) <= RESOLUTION_RATIO * ff + 1e-9]
         return {
             "links_shorter_than_step": sum(1 for l in links if l.free_flow_time_s < dt),
             "leg_links_mean": mean([len(r) for r in legs]),
             "leg_free_flow_s_mean": ff,
             "leg_model_min_s_mean": model_min_s(dt),
-            "resolving_step_s": STEP_LADDER[0] if ff <= 0 else (fits[0] if fits else STEP_LADDER[-1]),
+            "signal_step_floor_s": floor,
+            "resolving_step_s": STEP_LADDER[0] if ff <= 0 else (fits[0] if fits else allowed[-1]),
         }
+
+    def signal_step_floor(self) -> float:
+        """The shortest step at which every signalised approach's lane passes at least one
+        model individual per step: below it a queue at a light is served at random (the
+        head leaves with probability Q dt), and the model queues far more than SUMO
+        (benchmarks/README.md, signal_queue.json).  0 without signals."""
+        approaches = {e.src for e in self.events if e.kind == "move" and e.signal >= 0}
+        per_lane = [self.locations[i].lanes / self.locations[i].flow_capacity_vps for i in approaches
+                    if self.locations[i].flow_capacity_vps > 0 and math.isfinite(self.locations[i].flow_capacity_vps)
+                    and self.locations[i].lanes > 0]
+        return max(per_lane, default=0.0)
 
     def resolution_warning(self) -> str | None:
         """One line when the time step is too coarse for the links the demand uses
-        (the model's minimum travel more than RESOLUTION_RATIO times free flow)."""
+        (the model's minimum travel more than RESOLUTION_RATIO times free flow), or too
+        fine for the lanes at traffic lights (:meth:`signal_step_floor`)."""
         r = self.step_resolution()
         ff, lo = r["leg_free_flow_s_mean"], r["leg_model_min_s_mean"]
+        floor = r["signal_step_floor_s"]
+        if self.time.step_s < floor - 1e-9:
+            return (f"warning: at {self.time.step_s:g} s steps a lane at a traffic light passes less than one vehicle per "
+                    f"step (one per {floor:.3g} s), so the model serves its queue at random and queues far more than SUMO; "
+                    f"import with --step {r['resolving_step_s']:g} (or --step auto)")
         if not ff or lo <= RESOLUTION_RATIO * ff:
             return None
         fix = r["resolving_step_s"]
