@@ -1,11 +1,11 @@
 """Progression offsets: the green waves a traffic engineer would try first.
 
 A fixed-time plan's offsets decide whether a platoon released by one signal meets
-green or red at the next.  The model's links are memoryless (a vehicle leaves at a
-rate, so a platoon disperses within one link), so it sees a fraction of what
-coordination is worth, and its gradient in the offsets leads elsewhere: in SUMO a
-progression pattern gains far more over equal offsets than the model predicts, and
-more than the offsets' gradient from equal offsets finds.  So the cycle search
+green or red at the next.  The model sees a fraction of what coordination is worth
+(a third at 1-2 s steps, less at coarser ones: it does not price the stops a wave
+saves; benchmarks/README.md, offsets.json), and its gradient in the offsets leads
+elsewhere: in SUMO a progression pattern gains far more over equal offsets than the
+model predicts, and more than the offsets' gradient from equal offsets finds.  So the cycle search
 (``EPOptimizer.search_cycles``) values these patterns at every cycle, and a pattern it
 keeps is not followed down the gradient.
 
