@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from conftest import REPO, build_once, netconvert_plain, run_cli
-from dedp_sumo.replay.fidelity import fidelity, r2_mae
+from dedp_sumo.replay.fidelity import ceiling_r2, fidelity, r2_mae
 from dedp_sumo.replay.plan import ReplayPlan, RunSpec, Scenario
 
 pytestmark = pytest.mark.sumo
@@ -119,6 +119,8 @@ def test_fidelity_synthtown(st_report, st_run):
     assert fid["delay_s"] == {"model": pytest.approx(run["predicted_delay"]["delay_s"]),
                               "sumo": pytest.approx(doc["policies"]["dedp"]["delay_s"])}
     assert fid["delay_s"]["model"] > 0
+    # what SUMO's own 5 runs allow: between the model's R^2 and 1 here
+    assert fid["r2"] < fid["ceiling_r2"] <= 1.0 and fid["link"]["r2"] < fid["link"]["ceiling_r2"] <= 1.0
     md = (rep / "report.md").read_text()
     assert f"Road links (the headline): **R^2 {fid['link']['r2']:.3f}**" in md
     assert f"{fid['delay_s']['model']:.1f} s predicted by the model, {fid['delay_s']['sumo']:.1f} s measured in SUMO" in md
@@ -141,9 +143,26 @@ def test_the_fidelity_headline_is_the_road_links():
            "policies": {}, "fidelity": fid}
     md = markdown(doc)
     assert "Road links (the headline): **R^2 -0.300**, MAE 0.200; all locations R^2 0.991" in md
+    assert "| road links | -0.300 | n/a | 0.200 | 20 |" in md
+    with_ceiling = {**fid, "link": {**fid["link"], "ceiling_r2": 0.819}}
+    assert fidelity_line(with_ceiling).startswith("fidelity: road links R^2 -0.300 (SUMO's runs allow 0.819), MAE 0.200; ")
     rows = [l for l in md.splitlines() if l.startswith("| ") and l.split(" | ")[0][2:] in ("road links", "all locations", "facilities")]
     assert [r.split(" | ")[0][2:] for r in rows] == ["road links", "all locations", "facilities"]
     assert "1.8 s predicted by the model, 14.6 s measured in SUMO under dedp" in md
+
+
+def test_the_ceiling_is_what_the_runs_scatter_leaves():
+    """Runs = a signal of variance 1 plus noise of variance 4 per run: against the mean
+    of R runs the signal itself reaches R^2 = 1 / (1 + 4 / R), which the estimate finds
+    from the runs alone; the signal's own R^2 against that mean is about the same."""
+    rng = np.random.default_rng(0)
+    signal = rng.normal(size=(200, 50))
+    for R in (2, 5, 20):
+        runs = signal + rng.normal(scale=2.0, size=(R, 200, 50))
+        assert ceiling_r2(runs) == pytest.approx(1 / (1 + 4 / R), abs=0.03)
+        assert r2_mae(runs.mean(0), signal)["r2"] == pytest.approx(ceiling_r2(runs), abs=0.03)
+    assert ceiling_r2(signal[None]) is None  # one run: no scatter to see
+    assert ceiling_r2(np.stack([signal, signal])) == pytest.approx(1.0)
 
 
 @pytest.mark.slow

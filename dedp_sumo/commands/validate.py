@@ -81,9 +81,9 @@ def dedp_plan(info) -> ReplayPlan:
                       additional_files=(signals,) if signals is not None else (), notes=notes)
 
 
-def _mean_counts(report_dir: Path, results: Sequence[RunResult], specs: Sequence[RunSpec], policy: str):
-    """Mean over a policy's successful runs of counts.npz: (times, ids, counts [T, M])."""
-    acc, n, times, ids = None, 0, None, None
+def _run_counts(results: Sequence[RunResult], specs: Sequence[RunSpec], policy: str):
+    """A policy's successful runs' counts.npz: (times, ids, counts [R, T, M])."""
+    runs, times, ids = [], None, None
     for r, s in zip(results, specs):
         if r.policy != policy or not r.ok:
             continue
@@ -91,11 +91,15 @@ def _mean_counts(report_dir: Path, results: Sequence[RunResult], specs: Sequence
         if not f.is_file():
             continue
         with np.load(f) as z:
-            c = z["counts"].astype(float)
+            runs.append(z["counts"].astype(float))
             times, ids = z["times"], [str(x) for x in z["locations"]]
-        acc = c if acc is None else acc + c
-        n += 1
-    return (times, ids, acc / n) if n else (None, None, None)
+    return (times, ids, np.stack(runs)) if runs else (None, None, None)
+
+
+def _mean_counts(report_dir: Path, results: Sequence[RunResult], specs: Sequence[RunSpec], policy: str):
+    """Mean over a policy's successful runs of counts.npz: (times, ids, counts [T, M])."""
+    times, ids, runs = _run_counts(results, specs, policy)
+    return (times, ids, runs.mean(0)) if runs is not None else (None, None, None)
 
 
 def _by_kind(model, counts: np.ndarray) -> dict[str, np.ndarray]:
@@ -207,14 +211,16 @@ def validate(
     # fidelity: the model's prediction under the learned policy against SUMO under dedp
     kinds = {l.id: l.kind for l in model.locations}
     fid: dict = {"r2": None, "mae": None, "note": "no prediction.csv in RUN_DIR or no successful dedp run"}
-    times, ids, measured = _mean_counts(report_dir, results, specs, "dedp")
+    times, ids, dedp_runs = _run_counts(results, specs, "dedp")
+    measured = dedp_runs.mean(0) if dedp_runs is not None else None
     pred_file = info.output("prediction.csv")
     outputs = []
     series = {}
     pred = None
     if measured is not None and pred_file is not None:
         p_times, p_ids, pred = read_prediction(pred_file)
-        fid = fidelity(p_times, p_ids, pred, times, ids, measured * model.sample_factor, kinds)
+        fid = fidelity(p_times, p_ids, pred, times, ids, measured * model.sample_factor, kinds,
+                       runs=dedp_runs * model.sample_factor)
         fid["runs"] = sum(1 for r in results if r.policy == "dedp" and r.ok)
         fid["units"] = "model individuals (SUMO vehicles x sample factor)"
     # the model's mean delay per vehicle (optimize's run.json) against SUMO's under dedp

@@ -10,6 +10,12 @@ scaled to model units (``measured * f``).
 (location, time) pairs, and the mean absolute error, overall and per location kind
 (``link``, ``facility``).  R^2 is 1 for a perfect prediction, 0 for one no better than
 the measured mean, and negative for worse.
+
+SUMO's own runs disagree with each other (seeds insert, route and queue differently),
+so even the expected count itself would not reach R^2 1 against a mean of a few runs:
+``ceiling_r2`` estimates the R^2 it would reach, ``1 - sum(s^2 / R) / ss_tot``, with
+``s^2`` the runs' variance at each (location, time) and R the runs.  On the bundled
+grid with 5 runs it is about 0.8 for the road links.
 """
 from __future__ import annotations
 
@@ -48,12 +54,30 @@ def r2_mae(measured: np.ndarray, predicted: np.ndarray) -> dict[str, float | int
     return {"r2": r2, "mae": float(np.mean(np.abs(m - p))), "n": int(m.size)}
 
 
+def ceiling_r2(runs: np.ndarray) -> float | None:
+    """The R^2 the expected counts would reach against the mean of ``runs`` [R, ...]:
+    what the runs' own scatter leaves (None for fewer than 2 runs)."""
+    runs = np.asarray(runs, float)
+    if runs.shape[0] < 2:
+        return None
+    mean = runs.mean(0)
+    ok = np.isfinite(mean)
+    ss_tot = float(np.sum((mean[ok] - mean[ok].mean()) ** 2))
+    if ss_tot <= 0:
+        return None
+    noise = float(np.sum(runs.var(0, ddof=1)[ok])) / runs.shape[0]
+    return 1.0 - noise / ss_tot
+
+
 def fidelity(pred_times: np.ndarray, pred_ids: Sequence[str], predicted: np.ndarray, meas_times: np.ndarray,
-             meas_ids: Sequence[str], measured: np.ndarray, kinds: Mapping[str, str]) -> dict:
+             meas_ids: Sequence[str], measured: np.ndarray, kinds: Mapping[str, str],
+             runs: np.ndarray | None = None) -> dict:
     """Compare on the common times and locations; ``measured`` is in model units.
 
     ``kinds`` maps a location id to its kind ("link" / "facility"); the result has
-    ``r2``, ``mae``, ``n`` overall and the same per kind under the kind's name."""
+    ``r2``, ``mae``, ``n`` overall and the same per kind under the kind's name.  With
+    ``runs`` [R, T, M] (the runs ``measured`` is the mean of, in model units), each also
+    has ``ceiling_r2`` (:func:`ceiling_r2`)."""
     t_index = {round(float(t), 3): i for i, t in enumerate(meas_times)}
     rows = [(i, t_index[round(float(t), 3)]) for i, t in enumerate(pred_times) if round(float(t), 3) in t_index]
     m_index = {l: j for j, l in enumerate(meas_ids)}
@@ -64,11 +88,16 @@ def fidelity(pred_times: np.ndarray, pred_ids: Sequence[str], predicted: np.ndar
     pc, mc = np.array([c[0] for c in cols]), np.array([c[1] for c in cols])
     P = predicted[np.ix_(pi, pc)]
     Mm = measured[np.ix_(mi, mc)]
+    Rr = np.asarray(runs, float)[:, mi][:, :, mc] if runs is not None else None
     out = r2_mae(Mm, P)
+    if Rr is not None:
+        out["ceiling_r2"] = ceiling_r2(Rr)
     ids = [pred_ids[i] for i in pc]
     for kind in sorted({kinds.get(l, "other") for l in ids}):
         sel = np.array([kinds.get(l, "other") == kind for l in ids])
         out[kind] = r2_mae(Mm[:, sel], P[:, sel])
+        if Rr is not None:
+            out[kind]["ceiling_r2"] = ceiling_r2(Rr[:, :, sel])
     # the locations that miss most, so a reader sees where model and SUMO disagree
     err = np.nanmean(np.abs(Mm - P), axis=0)
     worst = np.argsort(-np.nan_to_num(err))[:5]

@@ -108,10 +108,13 @@ def markdown(report: dict) -> str:
         if link.get("n"):
             lines += [f"Road links (the headline): **R^2 {_fmt(link.get('r2'), digits=3)}**, MAE {_fmt(link.get('mae'), digits=3)}; "
                       f"all locations R^2 {_fmt(fid.get('r2'), digits=3)} (facilities' cumulative counts raise it).", ""]
-        lines.append("| locations | R^2 | MAE | points |")
-        lines.append("|---|---|---|---|")
+        lines.append("| locations | R^2 | R^2 SUMO's own runs allow | MAE | points |")
+        lines.append("|---|---|---|---|---|")
         for label, k in _fidelity_rows(fid):
-            lines.append(f"| {label} | {_fmt(k.get('r2'), digits=3)} | {_fmt(k.get('mae'), digits=3)} | {k.get('n')} |")
+            lines.append(f"| {label} | {_fmt(k.get('r2'), digits=3)} | {_fmt(k.get('ceiling_r2'), digits=3)} | "
+                         f"{_fmt(k.get('mae'), digits=3)} | {k.get('n')} |")
+        lines += ["", "SUMO's runs disagree with each other, so even the expected counts would not reach R^2 1 "
+                      "against their mean: the third column is the R^2 they would reach (docs/model.md)."]
         if fid.get("worst_locations"):
             lines += ["", "Largest mean absolute errors: " + ", ".join(f"`{w['location']}` {w['mae']:.2f}" for w in fid["worst_locations"])]
         if report.get("model_reward") == "durations" and report.get("model_value_per_agent") is not None:
@@ -149,7 +152,11 @@ def _fidelity_rows(fid: dict) -> list[tuple[str, dict]]:
 def fidelity_line(fid: dict) -> str | None:
     """validate's one-line summary of the fidelity: the road links' R^2 first, and the
     model's mean delay per vehicle against SUMO's."""
-    parts = [f"{label} R^2 {_fmt(f.get('r2'), digits=3)}, MAE {_fmt(f.get('mae'), digits=3)}" for label, f in _fidelity_rows(fid)]
+    # the headline's ceiling only: the overall and facilities' are near 1 wherever counts accumulate
+    ceiling = lambda label, f: (f" (SUMO's runs allow {f['ceiling_r2']:.3f})"
+                                if label == "road links" and f.get("ceiling_r2") is not None else "")
+    parts = [f"{label} R^2 {_fmt(f.get('r2'), digits=3)}{ceiling(label, f)}, MAE {_fmt(f.get('mae'), digits=3)}"
+             for label, f in _fidelity_rows(fid)]
     d = fid.get("delay_s") or {}
     if d.get("model") is not None and d.get("sumo") is not None:
         parts.append(f"delay per vehicle: model {d['model']:.1f} s, SUMO {d['sumo']:.1f} s")
