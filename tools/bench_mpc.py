@@ -71,9 +71,33 @@ def one(work: Path, name: str, runs: int) -> dict:
     ours = by.get("dedp_mpc", {})
     lower = {p: sum(ours[s] < d[s] for s in ours if s in d) for p, d in by.items() if p != "dedp_mpc"}
     fid = r["fidelity"]
+    link = fid.get("link", {})
     return {"scenario": str(cfg), "signals": summary["signals"], "agents": summary["agents"], "step_s": summary["step_s"],
             "seeds": r.get("seeds"), "policies": pol, "seeds_dedp_mpc_lower": lower,
-            "fidelity": {"link_r2": fid.get("link", {}).get("r2"), "delay_s": fid.get("delay_s")}}
+            "fidelity": {"link_r2": link.get("r2"), "link_ceiling_r2": link["ceiling_r2"] if "ceiling_r2" in link else link_ceiling(run, rep),
+                         "delay_s": fid.get("delay_s")}}
+
+
+def link_ceiling(run: Path, rep: Path) -> float | None:
+    """The road links' ceiling_r2 (replay/fidelity.py) from a report's dedp runs, for
+    reports validate wrote before it recorded one."""
+    import numpy as np
+
+    from dedp_sumo.replay.fidelity import fidelity, read_prediction
+    from dedp_sumo.rundir import RunDir
+
+    model = RunDir(run).load().model
+    runs, ids, times = [], None, None
+    for f in sorted((rep / "runs" / "dedp").glob("seed*/counts.npz")):
+        with np.load(f) as z:
+            runs.append(z["counts"].astype(float))
+            ids, times = [str(x) for x in z["locations"]], z["times"]
+    if len(runs) < 2:
+        return None
+    p_times, p_ids, pred = read_prediction(run / "prediction.csv")
+    R = np.stack(runs) * model.sample_factor
+    fid = fidelity(p_times, p_ids, pred, times, ids, R.mean(0), {l.id: l.kind for l in model.locations}, runs=R)
+    return fid.get("link", {}).get("ceiling_r2")
 
 
 def scenario_args(description: str) -> argparse.ArgumentParser:
