@@ -212,9 +212,10 @@ def plot_fidelity(path: Path, predicted: np.ndarray, measured: np.ndarray, kinds
             hi = float(np.nanmax([np.nanmax(predicted[:, cols]), np.nanmax(measured[:, cols]), 1e-9]))
             ax.plot([0, hi], [0, hi], color="k", lw=0.8)
             ax.legend(fontsize=7)
-        r2 = f.get("r2")
-        ax.set_title(f"{label}: R^2 = {r2:.3f}, MAE = {f.get('mae', float('nan')):.3f}" if r2 is not None else f"{label}: no R^2",
-                     fontsize=9)
+        r2, top = f.get("r2"), f.get("ceiling_r2")
+        allow = f" (SUMO's runs allow {top:.3f})" if top is not None else ""
+        ax.set_title(f"{label}: R^2 = {r2:.3f}{allow}, MAE = {f.get('mae', float('nan')):.3f}" if r2 is not None
+                     else f"{label}: no R^2", fontsize=9)
         ax.set_xlabel("model prediction (individuals)")
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("SUMO measured x sample factor")
