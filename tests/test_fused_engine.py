@@ -199,6 +199,20 @@ def test_forward_agrees_with_torch_float64(case):
     assert float(tr.flows.abs().max()) > 0
 
 
+def test_entries_below_the_flush_are_zero_and_the_rest_agree():
+    """20 agents on links that store 30: the arrivals' binomial tails fill the supports
+    with entries far below FLUSH.  The fused pass holds those as exact zeros (its
+    loops skip them) and still agrees with torch to 1e-10."""
+    K = fused.kernels()
+    _, tr, tf = _forward_both(M.chain_model(n_agents=20, steps=80, cap=2.0, storage=30.0))
+    t, f = (torch.cat([_flat(x) for x in r.alphas]) for r in (tr, tf))
+    tiny = (t > 0) & (t < K.FLUSH)
+    assert int(tiny.sum()) > 500
+    assert bool((f[tiny] == 0).all())
+    assert bool((f[t >= 1e-20] > 0).all())
+    assert all(v <= 1e-10 for v in _forward_errors(tr, tf).values())
+
+
 def _value_grad(eng, pol, obj):
     params = [p for p in pol.parameters() if p.requires_grad]
     for p in params:

@@ -156,6 +156,7 @@ class FusedEngine:
             g_d=f64(ND), g_dem=f64(E), g_D=f64(M), g_F=f64(T1), g_T=f64(T1), g_rhof=f64(ND), g_leave=f64(self.NS),
             g_inm=f64(M), g_pdep=f64(M), g_gE=f64(E), g_flows=f64(E), g_surv=f64(Sb), g_nxt=f64(Sb), g_rho=f64(Gmax),
             m1=f64(M * GM), racc=f64(M * GM), l1=f64(M * GM), aacc=f64(M * GM), bacc=f64(M), g_kd=f64(E), mean_src=f64(M),
+            lo=np.zeros(M, np.int64), hi=np.zeros(M, np.int64), glo=np.zeros(M, np.int64), ghi=np.zeros(M, np.int64),
         )
         a0 = np.zeros(self.NS)
         x0 = _np(cm.x0)

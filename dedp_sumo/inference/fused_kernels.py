@@ -15,6 +15,12 @@ Binomial pmfs are built as ``C(n, k) x^k y^(n - k)`` from power tables rather th
 ``exp`` of their logarithm (the same function to rounding, an order of magnitude
 cheaper); a power below TINY ends its table, so denormals never enter the loops.
 
+After each step's normalisation an entry below FLUSH (1e-30) is set to zero, and the
+loops of the next step cover only each location's counts with mass (``_active``):
+with the storage a link needs at a long step, most of a marginal's support carries
+nothing.  The flushed entries carry no gradient; the pass stays within 1e-10 of
+the torch path.
+
 Static tables travel in a namedtuple (:class:`Static`, built by ``fused.py``); the
 workspace of one step in another (:class:`Work`).
 """
@@ -34,6 +40,12 @@ PRESENT_EPS = 1e-9
 #: a power table ends (zeros) below this: the terms it would hold carry no
 #: probability, and denormal arithmetic is two orders of magnitude slower
 TINY = 1e-300
+#: a marginal's entry below this after the normalisation is set to zero, with zero
+#: derivative, so that each location's loops cover only the counts it can hold
+FLUSH = 1e-30
+#: an arrival term below this, past the binomial's mode, ends its loop: the rest are
+#: smaller and together stay far below FLUSH
+CUT = 1e-32
 
 Static = namedtuple("Static", [
     "M", "E", "P", "D", "NS", "SL", "has_g", "planned",
@@ -66,6 +78,9 @@ Work = namedtuple("Work", [
     # events of c rho_g; sum_k W[g, k] k g_leave_k; sum over events of g_flow c rho_g; per
     # location [M] the demand's gradient; per event [E] its sum_k k g_d[k] (less the demand's)
     "m1", "racc", "l1", "aacc", "bacc", "g_kd", "mean_src",
+    # per location [M]: the first and last count the loops cover (those with mass; on a
+    # grid, out to the grid points around them, glo..ghi)
+    "lo", "hi", "glo", "ghi",
 ])
 
 
@@ -91,6 +106,32 @@ def _means(st, a, out):
         out[i] = s
 
 
+@njit(cache=True)
+def _active(st, w, a):
+    """Per location, the range of counts with mass: the loops skip the rest, whose
+    entries are zero (flushed) and carry no gradient.  A grid location's range runs
+    out to the grid points whose hats cover it (w.glo, w.ghi), so that the demand at
+    those points is computed too."""
+    for i in range(st.M):
+        o, S = st.loc_off[i], st.loc_S[i]
+        l = 0
+        while l < S and a[o + l] == 0.0:
+            l += 1
+        h = S - 1
+        while h > l and a[o + h] == 0.0:
+            h -= 1
+        if l == S:
+            l, h = 0, -1
+        if st.loc_G[i] > 0:
+            if h < l:
+                l, h = 0, 0
+            so, go = st.grid_soff[i], st.loc_goff[i]
+            gl, gh = st.grid_c0[so + l], st.grid_c1[so + h]
+            w.glo[i], w.ghi[i] = gl, gh
+            l, h = st.grid_k[go + gl], st.grid_k[go + gh]
+        w.lo[i], w.hi[i] = l, h
+
+
 # the helpers called per entry take scalars and are inlined: a call passing the
 # Static namedtuple copies all of its array structs every time
 
@@ -104,8 +145,9 @@ def _sending(link, p_ff, capc, k, pdep):
 
 
 @njit(cache=True, inline="always")
-def _ystar_index(cap, stor, SL, xp):
-    """Column of the acceptance tables for demand xp (no gradient: the floor)."""
+def _ystar_index(cap, stor, SL, xp, lo, hi):
+    """Column of the acceptance tables for demand xp (no gradient: the floor).  The
+    tables hold the receiver's counts lo..hi only; the columns outside repeat their ends."""
     if cap >= xp:
         y = np.floor(stor - xp)
     else:
@@ -114,13 +156,15 @@ def _ystar_index(cap, stor, SL, xp):
         y = -1.0
     if y > SL - 1:
         y = SL - 1.0
-    return int(y) + 1
+    c = int(y) + 1
+    return lo if c < lo else (hi + 1 if c > hi + 1 else c)
 
 
 @njit(cache=True)
 def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
     """event_flows in mean field: fills w (d, dem, D, tables, rho, leave) and flows [E]."""
     M, E, SL = st.M, st.E, st.SL
+    _active(st, w, a)
     D = st.D
     # departure probabilities: given, or by the release rule (kernel.backlog_fraction)
     for c in range(D):
@@ -159,7 +203,7 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
             for g in range(GM):
                 w.m1[gb + g] = 0.0
                 w.racc[gb + g] = 0.0
-            for k in range(S):
+            for k in range(w.lo[i], w.hi[i] + 1):
                 v = k * a[o + k]
                 w.m1[gb + st.grid_c0[so + k]] += st.grid_w0[so + k] * v
                 w.m1[gb + st.grid_c1[so + k]] += st.grid_w1[so + k] * v
@@ -173,7 +217,7 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
         gv = w.gE[e] if sig_ev else 0.0
         capv = gv * st.ev_cap[e]
         s = 0.0
-        for k in range(S):
+        for k in range(w.lo[i], w.hi[i] + 1):
             x = split[e] * _sending(st.is_link[i], st.p_ff[i], st.capc[i], k, w.pdep[i])
             if sig_ev:  # as kernel.event_flows: min(min(x, g split k p_ff), g cap)
                 x = min(min(x, gv * split[e] * k * st.p_ff[i]), capv)
@@ -186,21 +230,24 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
         w.Dm[st.ev_dst[e]] += w.dem[e]
     # acceptance tables: P(Y < i) and sum_{y >= i} q(y) R(y) per link
     S1 = SL + 1
+    # over the receiver's counts with mass, lo..hi: columns lo..hi+1
     for r in range(len(st.link_loc)):
         i = st.link_loc[r]
-        o, S = st.loc_off[i], st.loc_S[i]
+        o, l, h = st.loc_off[i], w.lo[i], w.hi[i]
         cum = 0.0
-        w.F[r * S1] = 0.0
-        for y in range(SL):
-            cum += a[o + y] if y < S else 0.0
+        w.F[r * S1 + l] = 0.0
+        for y in range(l, h + 1):
+            cum += a[o + y]
             w.F[r * S1 + y + 1] = cum
         tail = 0.0
-        w.T[r * S1 + SL] = 0.0
-        for y in range(SL - 1, -1, -1):
-            tail += (a[o + y] if y < S else 0.0) * st.recv[r, y]
+        w.T[r * S1 + h + 1] = 0.0
+        for y in range(h, l - 1, -1):
+            tail += a[o + y] * st.recv[r, y]
             w.T[r * S1 + y] = tail
-    for i in range(w.leave.shape[0]):
-        w.leave[i] = 0.0
+    for i in range(M):  # only the counts the loops below write and read
+        o = st.loc_off[i]
+        for k in range(w.lo[i], w.hi[i] + 1):
+            w.leave[o + k] = 0.0
     for e in range(E):
         i, j = st.ev_src[e], st.ev_dst[e]
         o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
@@ -215,15 +262,15 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
             goff, gb = st.loc_goff[i], i * GM
             sp, pd = split[e], w.pdep[i]
             cc = sp * pd
-            for c in range(nc):
+            for c in range(w.glo[i], w.ghi[i] + 1):  # m1 is zero at the others
                 x = base + sp * (st.grid_k[goff + c] * pd)
                 w.dv[roff + c] = x
                 if x > 0:
                     xp = x if x > EPS else EPS
-                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp)
+                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp, w.lo[j], w.hi[j])
                     rh = w.F[r * S1 + idx] + w.T[r * S1 + idx] / xp
                 else:
-                    rh = w.F[r * S1 + SL]
+                    rh = w.F[r * S1 + w.hi[j] + 1]
                 w.rho[roff + c] = rh
                 s += rh * w.m1[gb + c]
                 w.racc[gb + c] += cc * rh
@@ -234,18 +281,19 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
             roff = st.ev_roff[e]
             base = w.Dm[j] - w.dem[e]
             G = st.loc_G[i]
-            for c in range(nc):
+            c0, c1 = (w.glo[i], w.ghi[i] + 1) if G > 0 else (w.lo[i], w.hi[i] + 1)
+            for c in range(c0, c1):
                 kk = st.grid_k[st.loc_goff[i] + c] if G > 0 else c
                 x = base + w.d[doff + kk]
                 w.dv[roff + c] = x
                 if x > 0:
                     xp = x if x > EPS else EPS
-                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp)
+                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp, w.lo[j], w.hi[j])
                     w.rho[roff + c] = w.F[r * S1 + idx] + w.T[r * S1 + idx] / xp
                 else:
-                    w.rho[roff + c] = w.F[r * S1 + SL]
+                    w.rho[roff + c] = w.F[r * S1 + w.hi[j] + 1]
             so = st.grid_soff[i]
-            for k in range(S):
+            for k in range(w.lo[i], w.hi[i] + 1):
                 if G > 0:
                     rk = (w.rho[roff + st.grid_c0[so + k]] * st.grid_w0[so + k]
                           + w.rho[roff + st.grid_c1[so + k]] * st.grid_w1[so + k])
@@ -256,7 +304,7 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
                 w.leave[o + k] += acc
                 s += a[o + k] * acc
         else:
-            for k in range(S):
+            for k in range(w.lo[i], w.hi[i] + 1):
                 acc = w.d[doff + k]
                 w.leave[o + k] += acc
                 s += a[o + k] * acc
@@ -264,7 +312,7 @@ def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
     for i in range(M):
         if st.loc_fast[i]:
             o, S, so, gb = st.loc_off[i], st.loc_S[i], st.grid_soff[i], i * GM
-            for k in range(S):
+            for k in range(w.lo[i], w.hi[i] + 1):
                 w.leave[o + k] += k * (w.racc[gb + st.grid_c0[so + k]] * st.grid_w0[so + k]
                                        + w.racc[gb + st.grid_c1[so + k]] * st.grid_w1[so + k])
 
@@ -285,12 +333,12 @@ def _inflows(st, w, flows):
 
 
 @njit(cache=True)
-def _survivors(a, leave, o, S, K, B, pw1, pw2, surv):
+def _survivors(a, leave, o, S, K, lo, hi, B, pw1, pw2, surv):
     """A full-kernel location's survivors after thinning, ``a B``, into surv [S]; returns
     the expected free slots they leave (forward pass and adjoint both need them)."""
     for s in range(S):
         surv[s] = 0.0
-    for k in range(S):
+    for k in range(lo, hi + 1):
         ak = a[o + k]
         if ak == 0.0:
             continue
@@ -323,7 +371,7 @@ def propagate_forward(st, w, a, flows, out, zs):
             out[o + k] = 0.0
         if st.loc_fam[i] == 1:  # binomial bucket: mean, then Binomial(K, m / K)
             sv = 0.0
-            for k in range(S):
+            for k in range(w.lo[i], w.hi[i] + 1):
                 kept = k - w.leave[o + k]
                 sv += a[o + k] * (kept if kept > 0.0 else 0.0)
             free = K - sv
@@ -337,25 +385,30 @@ def propagate_forward(st, w, a, flows, out, zs):
             for k in range(nK + 1):
                 out[o + k] = B[K, k] * pw1[k] * pw2[K - k]
         else:
-            free = _survivors(a, w.leave, o, S, K, B, pw1, pw2, surv)
+            free = _survivors(a, w.leave, o, S, K, w.lo[i], w.hi[i], B, pw1, pw2, surv)
             pin = _pin(free, inflow)
             _powers(pw1, pin if pin > EPS else EPS, nK)
             u = 1.0 - pin
             _powers(pw2, u if u > EPS else EPS, nK)
-            for s in range(nK + 1):
+            for s in range(min(nK, w.hi[i]) + 1):
                 sv = surv[s]
-                if sv == 0.0:
+                if sv < CUT:  # what it would add is flushed
                     continue
                 F = K - s
+                mode = F * pin
                 for jj in range(F + 1):
-                    out[o + s + jj] += sv * B[F, jj] * pw1[jj] * pw2[F - jj]
+                    tj = B[F, jj] * pw1[jj] * pw2[F - jj]
+                    out[o + s + jj] += sv * tj
+                    if tj < CUT and jj > mode:
+                        break
         z = 0.0
         for k in range(S):
             z += out[o + k]
         zs[i] = z
         zc = z if z > EPS else EPS
         for k in range(S):
-            out[o + k] = out[o + k] / zc
+            v = out[o + k] / zc
+            out[o + k] = v if v >= FLUSH else 0.0
 
 
 @njit(cache=True)
@@ -410,12 +463,12 @@ def propagate_backward(st, w, a, anew, zs, g_new, g_a):
         for k in range(S):
             dot += g_new[o + k] * anew[o + k]
         corr = dot / zc if z >= EPS else 0.0  # sum g_new nxt / zc^2
-        for k in range(S):
-            gn[k] = g_new[o + k] / zc - corr
+        for k in range(S):  # a flushed entry passes no gradient
+            gn[k] = (g_new[o + k] if anew[o + k] != 0.0 else 0.0) / zc - corr
             w.g_leave[o + k] = 0.0
         if st.loc_fam[i] == 1:
             sv = 0.0
-            for k in range(S):
+            for k in range(w.lo[i], w.hi[i] + 1):
                 kept = k - w.leave[o + k]
                 sv += a[o + k] * (kept if kept > 0.0 else 0.0)
             free_raw = K - sv
@@ -444,14 +497,14 @@ def propagate_backward(st, w, a, anew, zs, g_new, g_a):
             if free_raw >= 0.0:
                 g_sv -= g_free
             w.g_inm[i] = g_in
-            for k in range(S):
+            for k in range(w.lo[i], w.hi[i] + 1):
                 kept = k - w.leave[o + k]
                 g_a[o + k] += g_sv * (kept if kept > 0.0 else 0.0)
                 if kept >= 0.0:
                     w.g_leave[o + k] = -g_sv * a[o + k]
         else:
             # forward again: survivors
-            free = _survivors(a, w.leave, o, S, K, B, pw1, pw2, surv)
+            free = _survivors(a, w.leave, o, S, K, w.lo[i], w.hi[i], B, pw1, pw2, surv)
             pin = _pin(free, inflow)
             pc = pin if pin > EPS else EPS
             u = 1.0 - pin
@@ -461,14 +514,20 @@ def propagate_backward(st, w, a, anew, zs, g_new, g_a):
             g_pc, g_uc = 0.0, 0.0
             for s in range(S):
                 gs[s] = 0.0
-            for s in range(nK + 1):
+            for s in range(min(nK, w.hi[i]) + 1):
+                if surv[s] < CUT:  # skipped by the forward: no gradient
+                    continue
                 F = K - s
+                mode = F * pin
                 U, Vj, Wj = 0.0, 0.0, 0.0
-                for jj in range(F + 1):
-                    v = gn[s + jj] * B[F, jj] * pw1[jj] * pw2[F - jj]
+                for jj in range(F + 1):  # the forward's terms, to its cut
+                    tj = B[F, jj] * pw1[jj] * pw2[F - jj]
+                    v = gn[s + jj] * tj
                     U += v
                     Vj += v * jj
                     Wj += v * (F - jj)
+                    if tj < CUT and jj > mode:
+                        break
                 gs[s] = U
                 g_pc += surv[s] * Vj
                 g_uc += surv[s] * Wj
@@ -479,7 +538,7 @@ def propagate_backward(st, w, a, anew, zs, g_new, g_a):
                 f = K - s
                 gs[s] += g_free * (f if f > 0 else 0)
             # thinning: B[k, s] = C(k, s) q^s p^(k - s)
-            for k in range(S):
+            for k in range(w.lo[i], w.hi[i] + 1):
                 ak = a[o + k]
                 lv = w.leave[o + k]
                 kc = k if k > 1 else 1
@@ -511,9 +570,11 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
     and g_departed (the departures so far, read by the release rule)."""
     M, E, SL = st.M, st.E, st.SL
     S1 = SL + 1
-    for x in range(w.g_F.shape[0]):
-        w.g_F[x] = 0.0
-        w.g_T[x] = 0.0
+    for r in range(len(st.link_loc)):  # the columns flows_forward filled
+        i = st.link_loc[r]
+        for y in range(w.lo[i], w.hi[i] + 2):
+            w.g_F[r * S1 + y] = 0.0
+            w.g_T[r * S1 + y] = 0.0
     for i in range(M):
         w.g_D[i] = 0.0
         w.g_pdep[i] = 0.0
@@ -528,7 +589,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
                 w.l1[gb + g] = 0.0
                 w.aacc[gb + g] = 0.0
             w.bacc[i] = 0.0
-            for k in range(S):
+            for k in range(w.lo[i], w.hi[i] + 1):
                 v = k * w.g_leave[o + k]
                 w.l1[gb + st.grid_c0[so + k]] += st.grid_w0[so + k] * v
                 w.l1[gb + st.grid_c1[so + k]] += st.grid_w1[so + k] * v
@@ -547,7 +608,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
             sp, pd = split[e], w.pdep[i]
             cc = sp * pd
             kd = 0.0
-            for c in range(nc):
+            for c in range(w.glo[i], w.ghi[i] + 1):
                 rh = w.rho[roff + c]
                 lm = w.l1[gb + c] + gf * w.m1[gb + c]
                 kd += rh * lm
@@ -558,7 +619,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
                 x = w.dv[roff + c]
                 if x > 0:
                     xp = x if x > EPS else EPS
-                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp)
+                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp, w.lo[j], w.hi[j])
                     w.g_F[r * S1 + idx] += gr
                     w.g_T[r * S1 + idx] += gr / xp
                     gx = -gr * w.T[r * S1 + idx] / (xp * xp) if x >= EPS else 0.0
@@ -566,10 +627,10 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
                     w.g_dem[e] -= gx
                     kd += st.grid_k[goff + c] * gx
                 else:
-                    w.g_F[r * S1 + SL] += gr
+                    w.g_F[r * S1 + w.hi[j] + 1] += gr
             w.g_kd[e] = kd
             continue
-        for k in range(S):
+        for k in range(w.lo[i], w.hi[i] + 1):
             gacc = w.g_leave[o + k] + gf * a[o + k]
             if nc > 0:
                 rk = w.rhof[doff + k]
@@ -588,11 +649,12 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
                 so = st.grid_soff[i]
                 for c in range(nc):
                     grho[c] = 0.0
-                for k in range(S):
+                for k in range(w.lo[i], w.hi[i] + 1):
                     g = w.g_rhof[doff + k]
                     grho[st.grid_c0[so + k]] += g * st.grid_w0[so + k]
                     grho[st.grid_c1[so + k]] += g * st.grid_w1[so + k]
-            for c in range(nc):
+            c0, c1 = (w.glo[i], w.ghi[i] + 1) if G > 0 else (w.lo[i], w.hi[i] + 1)
+            for c in range(c0, c1):
                 if G > 0:
                     gr = grho[c]
                     kk = st.grid_k[st.loc_goff[i] + c]
@@ -602,7 +664,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
                 x = w.dv[roff + c]
                 if x > 0:
                     xp = x if x > EPS else EPS
-                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp)
+                    idx = _ystar_index(st.link_cap[r], st.link_stor[r], SL, xp, w.lo[j], w.hi[j])
                     w.g_F[r * S1 + idx] += gr
                     w.g_T[r * S1 + idx] += gr / xp
                     gx = -gr * w.T[r * S1 + idx] / (xp * xp) if x >= EPS else 0.0
@@ -610,21 +672,19 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
                     w.g_dem[e] -= gx
                     w.g_d[doff + kk] += gx
                 else:
-                    w.g_F[r * S1 + SL] += gr
+                    w.g_F[r * S1 + w.hi[j] + 1] += gr
     # the tables' cumulative sums, back to the receivers' marginals
     for r in range(len(st.link_loc)):
         i = st.link_loc[r]
-        o, S = st.loc_off[i], st.loc_S[i]
+        o, l, h = st.loc_off[i], w.lo[i], w.hi[i]
         acc = 0.0
-        for y in range(SL - 1, -1, -1):
+        for y in range(h, l - 1, -1):
             acc += w.g_F[r * S1 + y + 1]
-            if y < S:
-                g_a[o + y] += acc
+            g_a[o + y] += acc
         acc = 0.0
-        for y in range(SL):
+        for y in range(l, h + 1):
             acc += w.g_T[r * S1 + y]
-            if y < S:
-                g_a[o + y] += acc * st.recv[r, y]
+            g_a[o + y] += acc * st.recv[r, y]
     # D[j] = sum dem; dem[e] = sum_k q d
     for e in range(E):
         gdm = w.g_dem[e] + w.g_D[st.ev_dst[e]]
@@ -636,7 +696,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
             w.bacc[i] += gdm * split[e] * w.pdep[i]
             continue
         o, S, doff = st.loc_off[i], st.loc_S[i], st.ev_doff[e]
-        for k in range(S):
+        for k in range(w.lo[i], w.hi[i] + 1):
             w.g_d[doff + k] += gdm * a[o + k]
             g_a[o + k] += gdm * w.d[doff + k]
     # d = min(split sigma, g cap) (signalised) or split sigma
@@ -644,7 +704,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
         if st.loc_fast[i]:
             o, S, so, gb = st.loc_off[i], st.loc_S[i], st.grid_soff[i], i * GM
             bb = w.bacc[i]
-            for k in range(S):
+            for k in range(w.lo[i], w.hi[i] + 1):
                 g_a[o + k] += k * (w.aacc[gb + st.grid_c0[so + k]] * st.grid_w0[so + k]
                                    + w.aacc[gb + st.grid_c1[so + k]] * st.grid_w1[so + k] + bb)
     for e in range(E):
@@ -657,7 +717,7 @@ def flows_backward(st, w, a, split, green, dep, departed, g_a, g_split, g_green,
         capv = gv * st.ev_cap[e]
         gsp, ggv = 0.0, 0.0
         link = st.is_link[i]
-        for k in range(S):
+        for k in range(w.lo[i], w.hi[i] + 1):
             gd = w.g_d[doff + k]
             sg = _sending(st.is_link[i], st.p_ff[i], st.capc[i], k, w.pdep[i])
             x = split[e] * sg
