@@ -416,14 +416,19 @@ def forward_pass(st, w, alpha0, split, green, dep, alphas, means, departed, flow
     """The whole horizon: alphas [H+1, NS], means [H+1, M], departed [H+1, D], flows
     [H, E], and the normalisers zs [H, M]."""
     H = split.shape[0]
-    alphas[0, :] = alpha0
+    # element loops rather than slice assignments, whose shape-mismatch messages
+    # compile numba's string formatting (seconds of a cold start)
+    for x in range(alpha0.shape[0]):
+        alphas[0, x] = alpha0[x]
     _means(st, alphas[0], means[0])
-    departed[0, :] = 0.0
+    for c in range(st.D):
+        departed[0, c] = 0.0
     for t in range(H):
         flows_forward(st, w, alphas[t], split[t], green[t], dep[t], departed[t], means[t], flows[t])
         propagate_forward(st, w, alphas[t], flows[t], alphas[t + 1], zs[t])
         _means(st, alphas[t + 1], means[t + 1])
-        departed[t + 1, :] = departed[t]
+        for c in range(st.D):
+            departed[t + 1, c] = departed[t, c]
         for q in range(len(st.dep_ev)):
             departed[t + 1, st.dep_ctrl[q]] += flows[t, st.dep_ev[q]]
 
@@ -778,7 +783,9 @@ def adjoint_pass(st, w, alphas, means, departed, flows, zs, split, green, dep, g
     NS = alphas.shape[1]
     gA = np.zeros(NS)  # w.r.t. alpha_{t+1}
     gA_t = np.zeros(NS)
-    gdep = g_departed[H].copy()  # w.r.t. departed_{t+1}
+    gdep = np.zeros(st.D)  # w.r.t. departed_{t+1}
+    for c in range(st.D):
+        gdep[c] = g_departed[H, c]
     flows_t = np.zeros(st.E)
     for t in range(H - 1, -1, -1):
         # the means of alpha_{t+1}
@@ -796,9 +803,12 @@ def adjoint_pass(st, w, alphas, means, departed, flows, zs, split, green, dep, g
             w.g_flows[e] = g_flows[t, e] + w.g_inm[st.ev_dst[e]]
         for q in range(len(st.dep_ev)):
             w.g_flows[st.dep_ev[q]] += gdep[st.dep_ctrl[q]]
-        g_split[t, :] = 0.0
-        g_green[t, :] = 0.0
-        g_dep[t, :] = 0.0
+        for x in range(g_split.shape[1]):  # element loops: see forward_pass
+            g_split[t, x] = 0.0
+        for x in range(g_green.shape[1]):
+            g_green[t, x] = 0.0
+        for x in range(g_dep.shape[1]):
+            g_dep[t, x] = 0.0
         flows_backward(st, w, alphas[t], split[t], green[t], dep[t], departed[t], gA_t, g_split[t], g_green[t], g_dep[t], gdep)
         for c in range(st.D):
             gdep[c] += g_departed[t, c]
