@@ -96,24 +96,28 @@ def _powers(out, x, n):
     return out
 
 
+# the small per-step helpers take arrays, not the tuples: each tuple argument costs
+# a function about a second of compiling
+
+
 @njit(cache=True)
-def _means(st, a, out):
-    for i in range(st.M):
-        o = st.loc_off[i]
+def _means(loc_off, loc_S, a, out):
+    for i in range(loc_off.shape[0]):
+        o = loc_off[i]
         s = 0.0
-        for k in range(st.loc_S[i]):
+        for k in range(loc_S[i]):
             s += k * a[o + k]
         out[i] = s
 
 
 @njit(cache=True)
-def _active(st, w, a):
+def _active(loc_off, loc_S, loc_G, loc_goff, grid_soff, grid_k, grid_c0, grid_c1, a, lo, hi, glo, ghi):
     """Per location, the range of counts with mass: the loops skip the rest, whose
     entries are zero (flushed) and carry no gradient.  A grid location's range runs
-    out to the grid points whose hats cover it (w.glo, w.ghi), so that the demand at
+    out to the grid points whose hats cover it (glo, ghi), so that the demand at
     those points is computed too."""
-    for i in range(st.M):
-        o, S = st.loc_off[i], st.loc_S[i]
+    for i in range(loc_off.shape[0]):
+        o, S = loc_off[i], loc_S[i]
         l = 0
         while l < S and a[o + l] == 0.0:
             l += 1
@@ -122,14 +126,14 @@ def _active(st, w, a):
             h -= 1
         if l == S:
             l, h = 0, -1
-        if st.loc_G[i] > 0:
+        if loc_G[i] > 0:
             if h < l:
                 l, h = 0, 0
-            so, go = st.grid_soff[i], st.loc_goff[i]
-            gl, gh = st.grid_c0[so + l], st.grid_c1[so + h]
-            w.glo[i], w.ghi[i] = gl, gh
-            l, h = st.grid_k[go + gl], st.grid_k[go + gh]
-        w.lo[i], w.hi[i] = l, h
+            so, go = grid_soff[i], loc_goff[i]
+            gl, gh = grid_c0[so + l], grid_c1[so + h]
+            glo[i], ghi[i] = gl, gh
+            l, h = grid_k[go + gl], grid_k[go + gh]
+        lo[i], hi[i] = l, h
 
 
 # the helpers called per entry take scalars and are inlined: a call passing the
@@ -164,7 +168,8 @@ def _ystar_index(cap, stor, SL, xp, lo, hi):
 def flows_forward(st, w, a, split, green, dep, departed, mean_t, flows):
     """event_flows in mean field: fills w (d, dem, D, tables, rho, leave) and flows [E]."""
     M, E, SL = st.M, st.E, st.SL
-    _active(st, w, a)
+    _active(st.loc_off, st.loc_S, st.loc_G, st.loc_goff, st.grid_soff, st.grid_k, st.grid_c0, st.grid_c1, a,
+            w.lo, w.hi, w.glo, w.ghi)
     D = st.D
     # departure probabilities: given, or by the release rule (kernel.backlog_fraction)
     for c in range(D):
@@ -325,11 +330,11 @@ def _pin(free, inflow):
 
 
 @njit(cache=True)
-def _inflows(st, w, flows):
-    for i in range(st.M):
-        w.inm[i] = 0.0
-    for e in range(st.E):
-        w.inm[st.ev_dst[e]] += flows[e]
+def _inflows(ev_dst, flows, inm):
+    for i in range(inm.shape[0]):
+        inm[i] = 0.0
+    for e in range(ev_dst.shape[0]):
+        inm[ev_dst[e]] += flows[e]
 
 
 @njit(cache=True)
@@ -361,7 +366,7 @@ def propagate_forward(st, w, a, flows, out, zs):
     """propagate: every location's projected kernel, normalised, into out [NS]; each
     location's mass before the normalisation into zs [M] (the adjoint needs it)."""
     M = st.M
-    _inflows(st, w, flows)
+    _inflows(st.ev_dst, flows, w.inm)
     pw1, pw2, surv, B = w.pw1, w.pw2, w.surv, st.binom
     for i in range(M):
         o, S, K = st.loc_off[i], st.loc_S[i], st.loc_K[i]
@@ -420,13 +425,13 @@ def forward_pass(st, w, alpha0, split, green, dep, alphas, means, departed, flow
     # compile numba's string formatting (seconds of a cold start)
     for x in range(alpha0.shape[0]):
         alphas[0, x] = alpha0[x]
-    _means(st, alphas[0], means[0])
+    _means(st.loc_off, st.loc_S, alphas[0], means[0])
     for c in range(st.D):
         departed[0, c] = 0.0
     for t in range(H):
         flows_forward(st, w, alphas[t], split[t], green[t], dep[t], departed[t], means[t], flows[t])
         propagate_forward(st, w, alphas[t], flows[t], alphas[t + 1], zs[t])
-        _means(st, alphas[t + 1], means[t + 1])
+        _means(st.loc_off, st.loc_S, alphas[t + 1], means[t + 1])
         for c in range(st.D):
             departed[t + 1, c] = departed[t, c]
         for q in range(len(st.dep_ev)):
@@ -795,7 +800,7 @@ def adjoint_pass(st, w, alphas, means, departed, flows, zs, split, green, dep, g
             for k in range(st.loc_S[i]):
                 gA[o + k] += gm * k
         flows_forward(st, w, alphas[t], split[t], green[t], dep[t], departed[t], means[t], flows_t)
-        _inflows(st, w, flows[t])
+        _inflows(st.ev_dst, flows[t], w.inm)
         for x in range(NS):
             gA_t[x] = 0.0
         propagate_backward(st, w, alphas[t], alphas[t + 1], zs[t], gA, gA_t)
