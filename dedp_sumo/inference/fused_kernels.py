@@ -41,7 +41,7 @@ PRESENT_EPS = 1e-9
 #: probability, and denormal arithmetic is two orders of magnitude slower
 TINY = 1e-300
 #: a marginal's entry below this after the normalisation is set to zero, with zero
-#: derivative, so that each location's loops cover only the counts it can hold
+#: derivative, so that each location's loops cover only the counts with mass
 FLUSH = 1e-30
 #: an arrival term below this, past the binomial's mode, ends its loop: the rest are
 #: smaller and together stay far below FLUSH
