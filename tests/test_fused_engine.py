@@ -20,6 +20,7 @@ pytest.importorskip("numba")
 import models as M  # noqa: E402
 from dedp_sumo.inference import fused  # noqa: E402
 from dedp_sumo.inference.compiled import compile_model  # noqa: E402
+from dedp_sumo.inference.fused_layout import FLUSH  # noqa: E402
 from dedp_sumo.inference.ep import ActivityScore, Engine, Objective, ep_value, forward_messages  # noqa: E402
 from dedp_sumo.inference.kernel import ACCEPT_GRID, StepControls  # noqa: E402
 from dedp_sumo.inference.options import EngineOptions  # noqa: E402
@@ -169,7 +170,7 @@ def test_the_default_is_fused_and_the_passes_left_to_torch_are_recorded():
     forward_messages(eng, pol, betas=[[torch.ones_like(a) for a in alphas] for alphas in forward_messages(eng, pol).alphas])
     forward_messages(eng, lambda t, mean, departed: pol.step_controls(t).released(mean[pol.cmap.dep_pos], departed))
     assert eng.ran() == {"passes": {"fused": 3, "torch": 2},
-                         "torch_because": {"EP-tilted pass": 1, "state-dependent policy": 1}}
+                         "torch_because": {"EP-tilted pass": 1, "state-dependent policy": 1}, "kernels": fused.kernels()[0]}
     forward_messages(_on(eng, "torch"), pol)  # the reference: no reason to record
     assert eng.ran()["passes"]["torch"] == 3 and sum(eng.ran()["torch_because"].values()) == 2
 
@@ -203,10 +204,9 @@ def test_entries_below_the_flush_are_zero_and_the_rest_agree():
     """20 agents on links that store 30: the arrivals' binomial tails fill the supports
     with entries far below FLUSH.  The fused pass holds those as exact zeros (its
     loops skip them) and still agrees with torch to 1e-10."""
-    K = fused.kernels()
     _, tr, tf = _forward_both(M.chain_model(n_agents=20, steps=80, cap=2.0, storage=30.0))
     t, f = (torch.cat([_flat(x) for x in r.alphas]) for r in (tr, tf))
-    tiny = (t > 0) & (t < K.FLUSH)
+    tiny = (t > 0) & (t < FLUSH)
     assert int(tiny.sum()) > 500
     assert bool((f[tiny] == 0).all())
     assert bool((f[t >= 1e-20] > 0).all())
@@ -304,6 +304,24 @@ def test_engine_option_from_env():
 
     with pytest.raises(ConfigError):
         EngineOptions.from_env({"DEDP_ENGINE": "numba"})
+    assert EngineOptions.from_env({"DEDP_FUSED_KERNELS": " Numba "}).kernels == "numba"
+    assert EngineOptions().kernels == "auto"
+    with pytest.raises(ConfigError, match="DEDP_FUSED_KERNELS=cuda: choose one of auto, native, numba"):
+        EngineOptions.from_env({"DEDP_FUSED_KERNELS": "cuda"})
+
+
+def test_each_kernels_choice_runs_on_its_kernels_or_says_why_not(monkeypatch):
+    """kernels="numba" runs numba's; "native" the C++ ones where built, else the torch
+    path with the reason recorded; "auto" the C++ ones where built, else numba's."""
+    model = M.signal_model(steps=10)
+    built = fused._load("native") is not None
+    for kind, want in (("numba", "numba"), ("native", "native" if built else None), ("auto", "native" if built else "numba")):
+        cm, eng, pol = _setup(model)
+        eng.options = replace(eng.options, engine="fused", kernels=kind)
+        forward_messages(eng, pol)
+        assert eng.ran().get("kernels") == want, kind
+        if want is None:
+            assert eng.ran()["torch_because"] == {"no fused kernels": 1}
 
 
 def test_optimize_engine_flag_runs_the_same_optimization(tmp_path, capsys):

@@ -5,7 +5,8 @@
 
 One epoch is what an optimizer epoch computes in mean field: ``ep_value`` of the
 table policy (``EPOptimizer(model, OptimizeConfig(reward="linear"))``) and its
-``backward()``.  Each (scenario, impl) runs in a fresh subprocess, so ``peak_rss_mb``
+``backward()``, on the torch path and on the fused engine with each of its kernels
+(numba's and the C++ ones).  Each (scenario, variant) runs in a fresh subprocess, so ``peak_rss_mb``
 is that run's own peak and every cache starts empty: ``first_epoch_s`` includes
 torch.compile (torch, an empty inductor cache) or the numba jit (fused, an empty
 NUMBA_CACHE_DIR); ``first_epoch_cached_s`` is a second process's first epoch on the
@@ -38,7 +39,11 @@ from benchinfo import commit, cpu_name  # noqa: E402
 TARGETS = {"berlin_fused_epoch_s": 1.0, "berlin_speedup": 10.0, "fixed_cost_per_step_us": 20.0}
 
 
-def child(model_path: str, impl: str, epochs: int) -> dict:
+#: (impl, the fused engine's kernels) side by side
+VARIANTS = (("torch", None), ("fused", "numba"), ("fused", "native"))
+
+
+def child(model_path: str, impl: str, kernels: str | None, epochs: int) -> dict:
     import torch
 
     torch.set_num_threads(1)
@@ -48,7 +53,7 @@ def child(model_path: str, impl: str, epochs: int) -> dict:
     from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
 
     model = load_model(model_path)
-    opt = EPOptimizer(model, OptimizeConfig(reward="linear"), engine_options=EngineOptions(engine=impl))
+    opt = EPOptimizer(model, OptimizeConfig(reward="linear"), engine_options=EngineOptions(engine=impl, kernels=kernels or "auto"))
 
     cpu = []  # process CPU time per epoch: less sensitive than wall time to other processes
 
@@ -68,8 +73,9 @@ def child(model_path: str, impl: str, epochs: int) -> dict:
     best = min(runs, key=lambda r: r[1] + r[2])
     grad = torch.cat([p.grad.flatten() for p in opt.params if p.grad is not None])
     cm = opt.cm
-    return {"impl": impl, "locations": cm.M, "agents": len(model.agents), "steps": cm.H, "kernel_entries": cm.kernel_entries,
-            "fused_used": getattr(opt.engine, "_fused", None) is not None,
+    fe = getattr(opt.engine, "_fused", None)
+    return {"impl": impl, "kernels": fe.kind if fe is not None else None, "locations": cm.M, "agents": len(model.agents), "steps": cm.H, "kernel_entries": cm.kernel_entries,
+            "fused_used": fe is not None,
             "first_epoch_s": round(f0 + b0, 3), "epoch_s": round(best[1] + best[2], 4),
             "forward_s": round(best[1], 4), "backward_s": round(best[2], 4), "epoch_s_all": [round(r[1] + r[2], 4) for r in runs],
             "epoch_cpu_s": round(min(cpu[1:]), 4),
@@ -116,9 +122,10 @@ def main(argv=None) -> int:
     ap.add_argument("--scenarios", default="tiny,synthtown,berlin")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     ap.add_argument("--impl", help=argparse.SUPPRESS)
+    ap.add_argument("--kernels", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
-        print(json.dumps(child(a.child, a.impl, a.epochs)))
+        print(json.dumps(child(a.child, a.impl, a.kernels, a.epochs)))
         return 0
     import torch
 
@@ -127,27 +134,31 @@ def main(argv=None) -> int:
            "machine": {"cpu": cpu_name(), "cpu_count": os.cpu_count(), "torch": torch.__version__, "threads": 1,
                        "shared": "other processes share this machine; see loadavg per record"},
            "config": "ep_value (mean field, table policy, OptimizeConfig(reward='linear'), float32 model) + backward; "
-                     "torch: EngineOptions(engine='torch') (compiled step core where the work is large); fused: EngineOptions(engine='fused'), the default",
+                     "torch: EngineOptions(engine='torch') (compiled step core where the work is large); fused: EngineOptions(engine='fused', kernels='numba' or 'native'; the default 'auto' is native where built)",
            "targets": TARGETS, "records": []}
     with tempfile.TemporaryDirectory(prefix="bench-fused-") as tmp:
         models = _models(Path(tmp), names)
         for name in names:
-            for impl in ("torch", "fused"):
+            for impl, kernels in VARIANTS:
                 with tempfile.TemporaryDirectory() as cache:
                     env = {"TORCHINDUCTOR_CACHE_DIR": cache, "NUMBA_CACHE_DIR": cache}
-                    r = _run(["--child", str(models[name]), "--impl", impl, "--epochs", str(a.epochs)], env)
+                    args = ["--child", str(models[name]), "--impl", impl] + (["--kernels", kernels] if kernels else [])
+                    r = _run(args + ["--epochs", str(a.epochs)], env)
                     if impl == "fused" and "error" not in r:
-                        r2 = _run(["--child", str(models[name]), "--impl", impl, "--epochs", "1"], env)
+                        r2 = _run(args + ["--epochs", "1"], env)
                         r["first_epoch_cached_s"] = r2.get("first_epoch_s")
                 r["scenario"] = name
                 doc["records"].append(r)
                 print(json.dumps(r), flush=True)
-    by = {(r["scenario"], r.get("impl")): r for r in doc["records"] if "epoch_s" in r}
+    by = {(r["scenario"], r.get("kernels") or r.get("impl")): r for r in doc["records"] if "epoch_s" in r}
     summary = {}
     for name in names:
-        t, f = by.get((name, "torch")), by.get((name, "fused"))
+        t, f, nb = by.get((name, "torch")), by.get((name, "native")), by.get((name, "numba"))
+        f = f or nb  # the fused figure is the default kernels' (native where built)
         if t and f:
-            summary[name] = {"torch_epoch_s": t["epoch_s"], "fused_epoch_s": f["epoch_s"],
+            summary[name] = {"torch_epoch_s": t["epoch_s"], "fused_epoch_s": f["epoch_s"], "fused_kernels": f["kernels"],
+                             "numba_epoch_s": nb["epoch_s"] if nb else None,
+                             "numba_over_native": round(nb["epoch_s"] / f["epoch_s"], 2) if nb and f is not nb else None,
                              "speedup": round(t["epoch_s"] / f["epoch_s"], 2),
                              "torch_epoch_cpu_s": t.get("epoch_cpu_s"), "fused_epoch_cpu_s": f.get("epoch_cpu_s"),
                              "cpu_speedup": round(t["epoch_cpu_s"] / f["epoch_cpu_s"], 2) if f.get("epoch_cpu_s") else None,

@@ -205,9 +205,10 @@ class Engine:
         self._compiled = _want_compile(cm, self.options)
         self._in_settings = False
         self._unit_betas = None
+        # wrapped with torch.compile at the first torch pass: importing dynamo costs
+        # seconds, which a run whose passes are all fused need not pay
         self._fns = {"core": self._core_eager, "back": self._back_eager}
-        if self._compiled:
-            self._fns = {k: torch.compile(f, dynamic=False) for k, f in self._fns.items()}
+        self._wrapped: set[str] = set()
 
     @property
     def compiled(self) -> bool:
@@ -215,8 +216,13 @@ class Engine:
 
     def ran(self) -> dict:
         """What ran: the forward passes per implementation, and why those that the
-        option "fused" would take ran on torch (reason: passes)."""
-        return {"passes": dict(self.passes), "torch_because": dict(sorted(self.torch_because.items()))}
+        option "fused" would take ran on torch (reason: passes); the fused passes'
+        kernels ("native" or "numba") where any ran."""
+        out = {"passes": dict(self.passes), "torch_because": dict(sorted(self.torch_because.items()))}
+        fe = getattr(self, "_fused", None)
+        if fe is not None:
+            out["kernels"] = fe.kind
+        return out
 
     def departed(self, flows: torch.Tensor) -> torch.Tensor:
         """Expected departures per departure control in one step."""
@@ -267,6 +273,9 @@ class Engine:
 
     def _call(self, name: str, *args):
         if self._compiled:
+            if name not in self._wrapped:
+                self._fns[name] = torch.compile(self._fns[name], dynamic=False)
+                self._wrapped.add(name)
             try:
                 with self.settings():
                     return self._fns[name](*args)

@@ -1,10 +1,12 @@
-"""The fused engine: a whole mean-field forward pass in one numba call, and its adjoint.
+"""The fused engine: a whole mean-field forward pass in one compiled call, and its adjoint.
 
 For a policy that gives every step's controls without the state (``step_controls(t)``,
 the table policy), the pass needs no Python per step: the controls of all steps are
 stacked into ``split [H, E]``, ``green [H, P]`` (through ``SignalTiming.green_at`` in
-torch when cycle timing is on) and ``dep_prob`` or ``planned [H, D]``, and
-:mod:`~dedp_sumo.inference.fused_kernels` loops over steps and buckets.  The pass is
+torch when cycle timing is on) and ``dep_prob`` or ``planned [H, D]``, and the
+kernels loop over steps and buckets: the C++ ones (:mod:`~dedp_sumo.inference.native`,
+built at install where a compiler is found) or their numba twin
+(:mod:`~dedp_sumo.inference.fused_kernels`, compiled at the first pass and cached).  The pass is
 one ``torch.autograd.Function`` whose backward is the hand-written reverse sweep, so
 the objective built on its means and departures differentiates as before.
 
@@ -20,7 +22,7 @@ import math
 import numpy as np
 import torch
 
-from dedp_sumo.inference.kernel import StepControls
+from dedp_sumo.inference.fused_layout import Static, Work
 
 log = logging.getLogger(__name__)
 
@@ -28,20 +30,44 @@ log = logging.getLogger(__name__)
 #: coefficients (built as floats) would overflow
 MAX_STATES = 1024
 
-_NUMBA = None  # the kernels module, False once its import failed
+_KERNELS: dict = {}  # kind -> the kernels module, or False once its import failed
 
 
-def kernels():
-    """fused_kernels, or None (with one log line) when numba does not import."""
-    global _NUMBA
-    if _NUMBA is None:
+def _load(kind: str):
+    if kind not in _KERNELS:
         try:
-            from dedp_sumo.inference import fused_kernels
-            _NUMBA = fused_kernels
-        except Exception as e:  # numba missing or broken: the torch path serves
-            log.warning("fused engine unavailable (%s: %s); using the torch path", type(e).__name__, e)
-            _NUMBA = False
-    return _NUMBA or None
+            if kind == "native":
+                from dedp_sumo.inference import native as mod
+            else:
+                from dedp_sumo.inference import fused_kernels as mod
+            _KERNELS[kind] = mod
+        except Exception as e:  # not built, or numba missing or broken
+            _KERNELS[kind] = False
+            _KERNELS[kind + "_error"] = f"{type(e).__name__}: {e}"
+    return _KERNELS[kind] or None
+
+
+def _say(key: str, line: str):
+    if not _KERNELS.get("said " + key):
+        _KERNELS["said " + key] = True
+        log.warning(line)
+
+
+def kernels(kind: str = "auto"):
+    """(kind, module) of the kernels that run a fused pass, or None: the torch path.
+    "auto" takes the C++ kernels where the install built them, else numba's; each
+    fallback is said once, in one log line."""
+    if kind in ("auto", "native") and _load("native"):
+        return "native", _KERNELS["native"]
+    if kind in ("auto", "numba") and _load("numba"):
+        if kind == "auto":
+            _say("numba", "fused engine: the C++ kernels were not built at install (no C++ compiler?); numba's compile "
+                          "at the first pass instead (about 30 s, then cached); to build them, install a C++ compiler "
+                          "and rerun pip install")
+        return "numba", _KERNELS["numba"]
+    tried = [k for k in ("native", "numba") if kind in ("auto", k)]
+    _say("torch", f"fused engine unavailable ({'; '.join(_KERNELS[k + '_error'] for k in tried)}); using the torch path")
+    return None
 
 
 def _np(x, dtype=np.float64):
@@ -70,8 +96,9 @@ def _hats(W: np.ndarray):
 class FusedEngine:
     """An Engine's static tables as numpy arrays, with the workspace of one step."""
 
-    def __init__(self, engine):
-        K = kernels()
+    def __init__(self, engine, kind: str, kernels):
+        #: "native" or "numba", and its module (forward_pass, adjoint_pass)
+        self.kind, self.kernels = kind, kernels
         cm, ix = engine.cm, engine.index
         self.cm, self.engine = cm, engine
         M, E = cm.M, cm.E
@@ -134,7 +161,7 @@ class FusedEngine:
         loc_fast = np.zeros(M, np.bool_)
         loc_fast[src[ev_fast]] = True
         GM = Gmax
-        self.static = K.Static(
+        self.static = Static(
             M=M, E=E, P=P, D=D, NS=self.NS, SL=SL, has_g=has_g, planned=False,
             loc_off=loc_off, loc_S=loc_S, loc_K=_np(cm.K, np.int64), loc_fam=loc_fam, loc_G=loc_G, loc_goff=loc_goff,
             is_link=is_link, p_ff=_np(cm.p_ff), capc=_np(cm.cap_step.clamp(max=1e12)), linkrow=_np(ix.link_row, np.int64),
@@ -144,12 +171,12 @@ class FusedEngine:
             link_stor=_np(ix.link_storage), dep_pos=_np(engine.dep_pos, np.int64), dep_ev=_np(engine.dep_events, np.int64),
             dep_ctrl=_np(engine.dep_events_ctrl, np.int64), binom=binom,
             grid_k=np.concatenate(grid_k) if grid_k else np.zeros(0, np.int64),
-            **{f"grid_{x}": (np.concatenate([h[j] for h in hats]) if hats else np.zeros(0, int if j < 2 else float))
+            **{f"grid_{x}": (np.concatenate([h[j] for h in hats]) if hats else np.zeros(0, np.int64 if j < 2 else np.float64))
                for j, x in enumerate(("c0", "c1", "w0", "w1"))}, grid_soff=grid_soff,
             ev_fast=ev_fast, loc_fast=loc_fast, GM=GM,
         )
         T1 = L * (SL + 1)
-        self.work = K.Work(
+        self.work = Work(
             pdep=f64(M), pdep_raw=f64(M), gE=f64(E), gE_raw=f64(E), d=f64(ND), dem=f64(E), Dm=f64(M), F=f64(T1), T=f64(T1),
             dv=f64(NR), rho=f64(NR), rhof=f64(ND), leave=f64(self.NS), inm=f64(M), pw1=f64(Sb + 1), pw2=f64(Sb + 1),
             surv=f64(Sb), dprob_raw=f64(D), present=f64(D),
@@ -179,7 +206,7 @@ class FusedEngine:
 class _FusedPass(torch.autograd.Function):
     @staticmethod
     def forward(ctx, fe: FusedEngine, planned: bool, split, green, dep):
-        K = kernels()
+        K = fe.kernels
         st = fe.static._replace(planned=bool(planned))
         sp, gr, dp = _np(split), _np(green), _np(dep)
         H, cm = sp.shape[0], fe.cm
@@ -198,7 +225,7 @@ class _FusedPass(torch.autograd.Function):
 
     @staticmethod
     def backward(ctx, g_means, g_departed, g_flows, _g_alphas):
-        K = kernels()
+        K = ctx.fe.kernels
         alphas, means, departed, flows, zs, sp, gr, dp = ctx.saved
         z = lambda g, like: np.zeros_like(like) if g is None else _np(g)
         gm, gd, gf = z(g_means, means), z(g_departed, departed), z(g_flows, flows)
@@ -244,7 +271,7 @@ def plan(engine, policy, betas):
     """(FusedEngine, schedule) when this pass runs fused, else why it runs on the
     torch path (a short phrase, or None where the engine option is "torch"): it runs
     fused with the engine option "fused", in mean field (betas None), on the CPU, with
-    the prefix-form acceptance, where numba imports, the supports are within
+    the prefix-form acceptance, where fused kernels load, the supports are within
     MAX_STATES and the policy's controls form a schedule."""
     if getattr(engine.options, "engine", "torch") != "fused":
         return None
@@ -256,13 +283,14 @@ def plan(engine, policy, betas):
         return "dense acceptance"
     if getattr(policy, "step_controls", None) is None:  # before the tables and numba are built
         return "state-dependent policy"
-    if kernels() is None:
-        return "numba unavailable"
+    ks = kernels(getattr(engine.options, "kernels", "auto"))
+    if ks is None:
+        return "no fused kernels"
     if any(b.size > MAX_STATES for b in engine.cm.buckets):  # before FusedEngine builds its coefficients
         return f"a support above {MAX_STATES} states"
     fe = getattr(engine, "_fused", None)
-    if fe is None:
-        fe = engine._fused = FusedEngine(engine)
+    if fe is None or fe.kind != ks[0]:
+        fe = engine._fused = FusedEngine(engine, *ks)
     sched = schedule(engine, policy)
     return "state-dependent policy" if sched is None else (fe, sched)
 

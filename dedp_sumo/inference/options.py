@@ -15,9 +15,11 @@ from dedp_sumo.errors import ConfigError
 
 _ENV = {"compile": "DEDP_COMPILE", "compile_work": "DEDP_COMPILE_WORK", "fit_buckets": "DEDP_FIT_BUCKETS",
         "activation_budget": "DEDP_ACTIVATION_BUDGET", "keep_graph_work": "DEDP_KEEP_GRAPH_WORK",
-        "engine": "DEDP_ENGINE"}
+        "engine": "DEDP_ENGINE", "kernels": "DEDP_FUSED_KERNELS"}
 #: the implementations of a pass (EngineOptions.engine)
 ENGINES = ("torch", "fused")
+#: the fused engine's kernels (EngineOptions.kernels)
+KERNELS = ("auto", "native", "numba")
 #: the variable that chooses the engine
 ENGINE_ENV = _ENV["engine"]
 _FALSE = ("0", "false", "no")
@@ -40,10 +42,15 @@ class EngineOptions:
     #: (inference/fused.py), every other pass (EP tilts, nn policies, CUDA) on torch;
     #: "torch": every pass on torch (the reference)
     engine: str = "fused"
+    #: the fused engine's kernels: "native" (C++, built at install), "numba" (compiled
+    #: at the first pass, cached), "auto": native where it was built, else numba
+    kernels: str = "auto"
 
     def __post_init__(self):
         if self.engine not in ENGINES:
             raise ConfigError(f"engine {self.engine!r}: choose one of {', '.join(ENGINES)}")
+        if self.kernels not in KERNELS:
+            raise ConfigError(f"kernels {self.kernels!r}: choose one of {', '.join(KERNELS)}")
 
     @classmethod
     def from_env(cls, env: Mapping[str, str] | None = None) -> "EngineOptions":
@@ -53,10 +60,11 @@ class EngineOptions:
             raw = env.get(_ENV[f.name])
             if raw is None or raw.strip() == "":
                 continue
-            if f.name == "engine":
+            if f.name in ("engine", "kernels"):
                 values[f.name] = raw.strip().lower()
-                if values[f.name] not in ENGINES:
-                    raise ConfigError(f"{_ENV[f.name]}={raw}: choose one of {', '.join(ENGINES)}")
+                choices = ENGINES if f.name == "engine" else KERNELS
+                if values[f.name] not in choices:
+                    raise ConfigError(f"{_ENV[f.name]}={raw}: choose one of {', '.join(choices)}")
                 continue
             if f.name in ("compile", "fit_buckets"):
                 values[f.name] = raw.strip().lower() not in _FALSE
