@@ -1,10 +1,16 @@
 #!/usr/bin/env python3
-"""Time one EP optimizer epoch over a size sweep ending at the Berlin-size scenario.
+"""Time one optimizer epoch over a size sweep ending at the Berlin-size scenario, on
+each engine side by side.
 
-    python tools/bench_ep.py --out benchmarks/ep.json [--threads 1] [--quick]
+    python tools/bench_ep.py --out benchmarks/ep.json [--threads 1] [--quick] [--engines torch,fused]
 
-Size points (each in a fresh subprocess, so ``ru_maxrss`` is that point's own peak
-and torch.compile starts cold from an empty inductor cache):
+Every size point runs on each engine (``impl``: ``torch``, the reference, and
+``fused``, the default, with ``kernels`` the ones it ran), each in a fresh subprocess,
+so ``ru_maxrss`` is that run's own peak and torch.compile and numba start cold from
+empty caches (``first_epoch_s``: the warm-up epoch below).  ``by_engine`` holds each
+engine's fitted exponents (epoch time against locations, steps, and kernel entries x
+steps), per-step model and peak memory, with a line through the steps sweep's peaks
+that says what a day at 5 s steps (17,280) needs.  Size points:
 
 * locations: ``tools/make_berlin_size.py --fraction f`` for ``--fractions``
   (default 1/8, 1/4, 1/2, 1) at 1,440 steps (the full one imports
@@ -78,7 +84,10 @@ if str(ROOT) not in sys.path:
 sys.path.insert(0, str(ROOT / "tools"))
 from benchinfo import commit, cpu_name  # noqa: E402
 
-TARGETS = {"berlin_epoch_s": 2.0, "peak_rss_gb": 4.0, "exponent": 1.15}
+#: the horizon engine issue's targets, for the default engine (fused)
+TARGETS = {"berlin_epoch_s": 1.0, "berlin_speedup": 10.0, "peak_rss_gb": 4.0, "exponent": 1.1}
+#: the engines of every size point, side by side (EngineOptions.engine)
+ENGINES = ("torch", "fused")
 FLOPS_PER_ENTRY = 8  # per matrix entry: ~6 elementwise (incl. exp) + 2 for the mat-vec
 FLOPS_PER_PMF_ENTRY = 12
 FLOPS_PER_ACCEPT_ENTRY = 5
@@ -126,10 +135,11 @@ def _with_steps(model, steps: int | None):
     return dataclasses.replace(model, time=TimeGrid(model.time.begin_s, horizon / steps, steps))
 
 
-def child(model_path: str, steps: int | None, epochs: int, threads: int, profile: str | None) -> dict:
+def child(model_path: str, steps: int | None, epochs: int, threads: int, profile: str | None, engine: str) -> dict:
     import torch
 
     torch.set_num_threads(threads)
+    from dedp_sumo.inference.options import EngineOptions
     from dedp_sumo.model.io import load_model
     from dedp_sumo.optim.driver import EPOptimizer, OptimizeConfig
 
@@ -142,7 +152,7 @@ def child(model_path: str, steps: int | None, epochs: int, threads: int, profile
     # [facilities] vector ops per step)
     cfg = OptimizeConfig(reward="linear")
     t = time.perf_counter()
-    opt = EPOptimizer(model, cfg)
+    opt = EPOptimizer(model, cfg, engine_options=EngineOptions(engine=engine))
     init_s = time.perf_counter() - t
     cm = opt.cm
     refresh = {"s": 0.0, "n": 0}
@@ -205,7 +215,12 @@ def child(model_path: str, steps: int | None, epochs: int, threads: int, profile
     f_step, accept = step_flops(cm, opt.engine.index)
     flops = PASSES * cm.H * f_step
     s = model.summary()
+    fe = getattr(opt.engine, "_fused", None)
     return {
+        "impl": engine, "kernels": fe.kind if fe is not None else None,
+        "passes": dict(opt.engine.passes), "first_epoch_s": round(warmup_s, 3),
+        # the flat marginals of one time point (the fused pass keeps H + 1 of them in float64)
+        "state_entries": fe.NS if fe is not None else None,
         "locations": s["locations"], "road_links": s["road_links"], "facilities": s["facilities"], "agents": s["agents"],
         "events": s["events"], "diverges": s["diverges"], "steps": cm.H, "time_points": cm.H + 1, "step_s": cm.dt,
         "buckets": [[b.size, b.stop - b.start] for b in cm.buckets], "sum_n_S2": nS2,
@@ -329,7 +344,7 @@ def _fit(xs, ys) -> float | None:
 
 def _run_child(args: list[str], threads: int, timeout: float, extra_env: dict | None = None) -> dict:
     with tempfile.TemporaryDirectory(prefix="inductor-") as cache:
-        env = dict(os.environ, TORCHINDUCTOR_CACHE_DIR=cache, OMP_NUM_THREADS=str(threads), MKL_NUM_THREADS=str(threads),
+        env = dict(os.environ, TORCHINDUCTOR_CACHE_DIR=cache, NUMBA_CACHE_DIR=cache, OMP_NUM_THREADS=str(threads), MKL_NUM_THREADS=str(threads),
                    **(extra_env or {}))
         try:
             res = subprocess.run([sys.executable, str(Path(__file__).resolve()), *args], capture_output=True, text=True,
@@ -373,17 +388,22 @@ def _write(path: Path, doc: dict) -> None:
         fh.write(json.dumps(doc, indent=1) + "\n")
 
 
-def _summarise(doc: dict) -> None:
-    recs = [r for r in doc["records"] if "epoch_s" in r]
-    full_steps = max((r["steps"] for r in recs), default=0)
+def _engine_summary(recs: list[dict]) -> dict:
+    """One engine's fitted exponents, per-step model, Berlin-size point and peak memory."""
     loc = sorted((r for r in recs if r.get("sweep") in ("locations", "both")), key=lambda r: r["locations"])
     stp = sorted((r for r in recs if r.get("sweep") in ("steps", "both")), key=lambda r: r["steps"])
-    doc["fitted_exponent"] = {
+    sweep = [r for r in recs if r.get("sweep") in ("locations", "steps", "both")]
+    work = lambda r: r["kernel_entries"] * r["steps"]
+    out = {"fitted_exponent": {
         "locations": _fit([r["locations"] for r in loc], [r["epoch_s"] for r in loc]),
         "steps": _fit([r["steps"] for r in stp], [r["epoch_s"] for r in stp]),
-        "locations_amortized": _fit([r["locations"] for r in loc], [r["amortized_epoch_s"] for r in loc]),
-        "steps_amortized": _fit([r["steps"] for r in stp], [r["amortized_epoch_s"] for r in stp]),
-    }
+        # the issue's measure: epoch time against kernel entries x steps, over every sweep point
+        "kernel_entries_x_steps": _fit([work(r) for r in sweep], [r["epoch_s"] for r in sweep]),
+    }}
+    # the fused kernels' work is per state with mass, not per kernel entry (S^2 per location)
+    if all(r.get("state_entries") for r in sweep):
+        out["fitted_exponent"]["state_entries_x_steps"] = _fit([r["state_entries"] * r["steps"] for r in sweep],
+                                                               [r["epoch_s"] for r in sweep])
     # per-step time = overhead + cost per kernel-matrix entry (location sweep)
     xs = [r.get("kernel_entries", r["sum_n_S2"]) + r.get("acceptance_entries", 0) for r in loc]
     ys = [r["epoch_s"] / r["steps"] for r in loc]
@@ -391,30 +411,49 @@ def _summarise(doc: dict) -> None:
         mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
         sxx = sum((x - mx) ** 2 for x in xs)
         b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx else 0.0
-        doc["per_step_model"] = {
+        out["per_step_model"] = {
             "formula": "epoch_s / steps = overhead + per_entry * (kernel entries + acceptance entries), least squares over the location sweep",
-            "overhead_ms": round((my - b * mx) * 1e3, 3), "per_entry_ns": round(b * 1e9, 3),
+            "overhead_us": round((my - b * mx) * 1e6, 2), "per_entry_ns": round(b * 1e9, 3),
         }
+    # peak memory against steps (the steps sweep): what a 5 s day (17,280 steps) needs
+    if len(stp) >= 2:
+        hs, ms = [r["steps"] for r in stp], [r["peak_rss_mb"] for r in stp]
+        mh, mm = sum(hs) / len(hs), sum(ms) / len(ms)
+        shh = sum((h - mh) ** 2 for h in hs)
+        slope = sum((h - mh) * (m - mm) for h, m in zip(hs, ms)) / shh if shh else 0.0
+        out["peak_rss_by_steps"] = {"formula": "peak_rss_mb = base + per_step * steps, least squares over the steps sweep",
+                                    "base_mb": round(mm - slope * mh, 1), "per_step_mb": round(slope, 4),
+                                    "day_17280_steps_gb": round((mm + slope * (17280 - mh)) / 1024, 2)}
+    berlin = [r for r in recs if r.get("sweep") == "both"]
+    if berlin:
+        b = berlin[0]
+        out["berlin"] = {k: b.get(k) for k in ("locations", "agents", "steps", "kernels", "epoch_s", "first_epoch_s",
+                                               "peak_rss_mb", "state_entries", "grad_finite")}
+    out["peak_rss_mb"] = max((r["peak_rss_mb"] for r in recs if r.get("sweep") != "variant"), default=None)
+    return out
+
+
+def _summarise(doc: dict) -> None:
+    recs = [r for r in doc["records"] if "epoch_s" in r]
+    doc["full_steps"] = max((r["steps"] for r in recs), default=0)
+    by = {e: _engine_summary([r for r in recs if r.get("impl", "torch") == e]) for e in ENGINES}
+    doc["by_engine"] = by
     codes = {r.get("code") for r in doc["records"] if r.get("code")}
     doc["code_changed_during_run"] = len(codes) > 1
-    berlin = [r for r in recs if r.get("sweep") == "both"]
-    b = berlin[0] if berlin else None
-    peak = max((r["peak_rss_mb"] for r in recs if r.get("sweep") != "variant"), default=None)
-    ex = doc["fitted_exponent"]
+    f, t = by["fused"], by["torch"]
+    fb, tb = f.get("berlin"), t.get("berlin")
+    ex = f["fitted_exponent"]["kernel_entries_x_steps"]
+    doc["berlin_speedup"] = round(tb["epoch_s"] / fb["epoch_s"], 2) if fb and tb else None
     doc["met"] = {
-        "berlin_epoch_s": (b["epoch_s"] <= TARGETS["berlin_epoch_s"]) if b else None,
-        "berlin_amortized_epoch_s": (b["amortized_epoch_s"] <= TARGETS["berlin_epoch_s"]) if b else None,
-        "peak_rss_gb": (peak / 1024 <= TARGETS["peak_rss_gb"]) if peak else None,
-        "exponent_locations": (ex["locations"] <= TARGETS["exponent"]) if ex["locations"] is not None else None,
-        "exponent_steps": (ex["steps"] <= TARGETS["exponent"]) if ex["steps"] is not None else None,
+        "berlin_epoch_s": (fb["epoch_s"] <= TARGETS["berlin_epoch_s"]) if fb else None,
+        "berlin_speedup": (doc["berlin_speedup"] >= TARGETS["berlin_speedup"]) if doc["berlin_speedup"] else None,
+        # at Berlin size and 1,440 steps (the finer steps' points need more: by_engine's peak_rss_by_steps)
+        "peak_rss_gb": (fb["peak_rss_mb"] / 1024 <= TARGETS["peak_rss_gb"]) if fb else None,
+        "exponent_kernel_entries_x_steps": (ex <= TARGETS["exponent"]) if ex is not None else None,
     }
-    if b:
-        doc["berlin"] = {k: b.get(k) for k in ("locations", "agents", "steps", "epoch_s", "amortized_epoch_s", "warmup_s",
-                                           "refresh_s", "refresh_warm_s", "peak_rss_mb", "grad_finite")}
     var = [r for r in recs if r.get("sweep") == "variant"]
     if var:
-        doc["berlin_malloc_variant"] = {k: var[-1][k] for k in ("malloc", "epoch_s", "warmup_s", "refresh_s", "peak_rss_mb")}
-    doc["full_steps"] = full_steps
+        doc["berlin_malloc_variant"] = {k: var[-1].get(k) for k in ("impl", "malloc", "epoch_s", "warmup_s", "peak_rss_mb")}
 
 
 def main(argv=None) -> int:
@@ -424,6 +463,8 @@ def main(argv=None) -> int:
     ap.add_argument("--fractions", default="0.125,0.25,0.5,1")
     ap.add_argument("--steps", default="180,360,720", help="step counts for the full scenario besides its own 1,440")
     ap.add_argument("--epochs", type=int, default=1, help="timed epochs per point (the minimum is reported)")
+    ap.add_argument("--engines", default=",".join(ENGINES), help="comma list of the engines every point runs on")
+    ap.add_argument("--child-engine", default="fused", help=argparse.SUPPRESS)
     ap.add_argument("--child-timeout", type=float, default=1200.0)
     ap.add_argument("--synthtown-max-s", type=float, default=300.0)
     ap.add_argument("--parts", default="sweep,synthtown",
@@ -440,7 +481,7 @@ def main(argv=None) -> int:
         print(json.dumps(child_synthtown(a.synthtown_max_s, a.threads)))
         return 0
     if a.child:
-        print(json.dumps(child(a.child, a.child_steps, a.epochs, a.threads, a.profile)))
+        print(json.dumps(child(a.child, a.child_steps, a.epochs, a.threads, a.profile, a.child_engine)))
         return 0
 
     fractions = [float(x) for x in a.fractions.split(",")]
@@ -454,9 +495,9 @@ def main(argv=None) -> int:
     old = json.loads(a.out.read_text()) if a.merge and a.out.is_file() else None
     doc = {
         "figure": "ep_epoch", "machine": _machine(a.threads), "commit": commit(),
-        "config": "sweep: OptimizeConfig(reward='linear'), else the defaults: table policy, adam, EP with ep_refresh=10, ep_sweeps=2, float32, cpu; "
-                  "compiled step core (activation_memory_budget=0, no wrapper asserts), prefix-sum acceptance, "
-                  "bucket ladder 4, 6, 8, 12, 16, ... for full kernels",
+        "config": "sweep: OptimizeConfig(reward='linear'), else the defaults: table policy, adam, mean field, float32, cpu; "
+                  "each point on each engine: torch (compiled step core where the work is large, prefix-sum acceptance) "
+                  "and fused (EngineOptions(engine='fused'), its default kernels: C++ where built)",
         "flops_formula": f"{PASSES} * H * (sum_exact 2 * {FLOPS_PER_ENTRY} * n S^2 + sum_binomial {FLOPS_PER_PMF_ENTRY} * n S + {FLOPS_PER_ACCEPT_ENTRY} * acceptance entries)",
         "matmul_gflops": matmul_gflops(a.threads),
         "matmul_gflops_by_threads": {str(t): matmul_gflops(t) for t in sorted({1, os.cpu_count() or 1})},
@@ -482,19 +523,20 @@ def main(argv=None) -> int:
         if "malloc" in parts:
             points.append((top, full_H, "variant", {"MALLOC_MMAP_THRESHOLD_": "65536"}))
         for f, h, sweep, env in points:
-            t = time.perf_counter()
-            code = _code_hash()
-            r = _run_child(["--child", str(models[f]), "--child-steps", str(h), "--epochs", str(a.epochs),
-                            "--threads", str(a.threads)], a.threads, a.child_timeout, env)
-            r.update({"fraction": f, "sweep": sweep, "point_wall_s": round(time.perf_counter() - t, 1),
-                      "malloc": " ".join(f"{k}={v}" for k, v in env.items()) if env else "glibc default",
-                      "commit": commit(), "code": code if code == _code_hash() else "changed during the point"})
-            doc["records"].append(r)
-            _summarise(doc)
-            _write(a.out, doc)
-            print(json.dumps({k: r.get(k) for k in ("fraction", "locations", "agents", "steps", "epoch_s", "warmup_s",
-                                                    "refresh_s", "peak_rss_mb", "grad_finite", "point_wall_s", "error")}),
-                  flush=True)
+            for engine in a.engines.split(","):
+                t = time.perf_counter()
+                code = _code_hash()
+                r = _run_child(["--child", str(models[f]), "--child-steps", str(h), "--epochs", str(a.epochs),
+                                "--threads", str(a.threads), "--child-engine", engine], a.threads, a.child_timeout, env)
+                r.update({"impl": engine, "fraction": f, "sweep": sweep, "point_wall_s": round(time.perf_counter() - t, 1),
+                          "malloc": " ".join(f"{k}={v}" for k, v in env.items()) if env else "glibc default",
+                          "commit": commit(), "code": code if code == _code_hash() else "changed during the point"})
+                doc["records"].append(r)
+                _summarise(doc)
+                _write(a.out, doc)
+                print(json.dumps({k: r.get(k) for k in ("impl", "fraction", "locations", "agents", "steps", "epoch_s",
+                                                        "first_epoch_s", "peak_rss_mb", "grad_finite", "point_wall_s",
+                                                        "error")}), flush=True)
     if "synthtown" in parts:
         code = _code_hash()
         r = _run_child(["--child-synthtown", "--threads", str(a.threads), "--synthtown-max-s", str(a.synthtown_max_s)],
@@ -506,7 +548,7 @@ def main(argv=None) -> int:
     run_info["wall_s"] = round(time.perf_counter() - t_start, 1)
     _summarise(doc)
     _write(a.out, doc)
-    print(json.dumps({"fitted_exponent": doc["fitted_exponent"], "met": doc["met"]}))
+    print(json.dumps({"by_engine": doc["by_engine"], "met": doc["met"]}))
     return 0
 
 

@@ -61,9 +61,11 @@ def kernels(kind: str = "auto"):
         return "native", _KERNELS["native"]
     if kind in ("auto", "numba") and _load("numba"):
         if kind == "auto":
-            _say("numba", "fused engine: the C++ kernels were not built at install (no C++ compiler?); numba's compile "
-                          "at the first pass instead (about 30 s, then cached); to build them, install a C++ compiler "
-                          "and rerun pip install")
+            err = _KERNELS["native_error"]
+            why = err.split(": ", 1)[1] if ": stale: " in err else (
+                "not built at install (no C++ compiler?); to build them, install one and rerun pip install")
+            _say("numba", f"fused engine: the C++ kernels are {why}; numba's compile at the first pass instead "
+                          "(about 30 s, then cached)")
         return "numba", _KERNELS["numba"]
     tried = [k for k in ("native", "numba") if kind in ("auto", k)]
     _say("torch", f"fused engine unavailable ({'; '.join(_KERNELS[k + '_error'] for k in tried)}); using the torch path")

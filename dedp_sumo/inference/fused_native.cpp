@@ -159,6 +159,22 @@ inline int64_t ystar_index(double cap, double stor, int64_t SL, double xp, int64
     return c < lo ? lo : (c > hi + 1 ? hi + 1 : c);
 }
 
+// adjoint of one acceptance lookup rho = F[idx] + T[idx] / xp at demand x (row r,
+// receiver j, event e): adds gr into g_F, g_T and returns d rho / d x times gr, which
+// the callers add to g_D[j], less g_dem[e], and to their own demand
+inline double accept_backward(const Static& st, Work& w, int64_t r, int64_t S1, int64_t SL, int64_t j, double x,
+                              double gr) {
+    if (!(x > 0)) {
+        w.g_F[r * S1 + w.hi[j] + 1] += gr;
+        return 0.0;
+    }
+    double xp = x > EPS ? x : EPS;
+    int64_t idx = ystar_index(st.link_cap[r], st.link_stor[r], SL, xp, w.lo[j], w.hi[j]);
+    w.g_F[r * S1 + idx] += gr;
+    w.g_T[r * S1 + idx] += gr / xp;
+    return x >= EPS ? -gr * w.T[r * S1 + idx] / (xp * xp) : 0.0;
+}
+
 // event_flows in mean field: fills w (d, dem, D, tables, rho, leave) and flows [E]
 void flows_forward(const Static& st, Work& w, const double* a, const double* split, const double* green, const double* dep,
                    const double* departed, const double* mean_t, double* flows) {
@@ -612,17 +628,11 @@ void flows_backward(const Static& st, Work& w, const double* a, const double* sp
                 w.aacc[gb + c] += gf * cc * rh;
                 double gr = cc * lm;
                 double x = w.dv[roff + c];
+                double gx = accept_backward(st, w, r, S1, SL, j, x, gr);
                 if (x > 0) {
-                    double xp = x > EPS ? x : EPS;
-                    int64_t idx = ystar_index(st.link_cap[r], st.link_stor[r], SL, xp, w.lo[j], w.hi[j]);
-                    w.g_F[r * S1 + idx] += gr;
-                    w.g_T[r * S1 + idx] += gr / xp;
-                    double gx = x >= EPS ? -gr * w.T[r * S1 + idx] / (xp * xp) : 0.0;
                     w.g_D[j] += gx;
                     w.g_dem[e] -= gx;
                     kd += st.grid_k[goff + c] * gx;
-                } else {
-                    w.g_F[r * S1 + w.hi[j] + 1] += gr;
                 }
             }
             w.g_kd[e] = kd;
@@ -666,17 +676,11 @@ void flows_backward(const Static& st, Work& w, const double* a, const double* sp
                     kk = c;
                 }
                 double x = w.dv[roff + c];
+                double gx = accept_backward(st, w, r, S1, SL, j, x, gr);
                 if (x > 0) {
-                    double xp = x > EPS ? x : EPS;
-                    int64_t idx = ystar_index(st.link_cap[r], st.link_stor[r], SL, xp, w.lo[j], w.hi[j]);
-                    w.g_F[r * S1 + idx] += gr;
-                    w.g_T[r * S1 + idx] += gr / xp;
-                    double gx = x >= EPS ? -gr * w.T[r * S1 + idx] / (xp * xp) : 0.0;
                     w.g_D[j] += gx;
                     w.g_dem[e] -= gx;
                     w.g_d[doff + kk] += gx;
-                } else {
-                    w.g_F[r * S1 + w.hi[j] + 1] += gr;
                 }
             }
         }

@@ -15,12 +15,18 @@ from __future__ import annotations
 
 import ctypes
 import operator
+import os
 import threading
 
 import numpy as np
 
 from dedp_sumo.inference import _fused_native
 from dedp_sumo.inference.fused_layout import Static, Work
+
+# in a checkout, a source edited (or checked out) after the build would run stale code
+_SRC = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fused_native.cpp")
+if os.path.isfile(_SRC) and os.path.getmtime(_SRC) > os.path.getmtime(_fused_native.__file__):
+    raise ImportError(f"stale: {_fused_native.__file__} is older than {_SRC}; rebuild it with python setup.py build_ext --inplace")
 
 _LIB = ctypes.CDLL(_fused_native.__file__)
 
