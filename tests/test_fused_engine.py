@@ -310,6 +310,21 @@ def test_engine_option_from_env():
         EngineOptions.from_env({"DEDP_FUSED_KERNELS": "cuda"})
 
 
+def test_without_the_cpp_kernels_numba_serves_and_says_so_once(monkeypatch, caplog):
+    """An install without a C++ compiler (or a build older than its source) runs
+    numba's kernels, with one log line that says why and how to fix it."""
+    for err, says in (("ImportError: cannot import name '_fused_native'", "not built at install (no C++ compiler?)"),
+                      ("ImportError: stale: x.so is older than fused_native.cpp; rebuild it", "stale: x.so is older")):
+        monkeypatch.setitem(fused._MODULES, "native", None)
+        monkeypatch.setitem(fused._ERRORS, "native", err)
+        monkeypatch.setattr(fused, "_SAID", set())
+        caplog.clear()
+        assert fused.kernels()[0] == "numba" and fused.kernels("auto")[0] == "numba"
+        lines = [r.getMessage() for r in caplog.records if r.name == fused.log.name]
+        assert len(lines) == 1 and says in lines[0] and "\n" not in lines[0], lines
+        assert fused.kernels("native") is None  # asked for, not there: the torch path
+
+
 def test_each_kernels_choice_runs_on_its_kernels_or_says_why_not(monkeypatch):
     """kernels="numba" runs numba's; "native" the C++ ones where built, else the torch
     path with the reason recorded; "auto" the C++ ones where built, else numba's."""

@@ -30,26 +30,28 @@ log = logging.getLogger(__name__)
 #: coefficients (built as floats) would overflow
 MAX_STATES = 1024
 
-_KERNELS: dict = {}  # kind -> the kernels module, or False once its import failed
+_MODULES: dict = {}  # kind -> the kernels module, or None once its import failed
+_ERRORS: dict[str, str] = {}  # kind -> why its import failed
+_SAID: set[str] = set()  # the fallbacks already said
 
 
 def _load(kind: str):
-    if kind not in _KERNELS:
+    if kind not in _MODULES:
         try:
             if kind == "native":
                 from dedp_sumo.inference import native as mod
             else:
                 from dedp_sumo.inference import fused_kernels as mod
-            _KERNELS[kind] = mod
+            _MODULES[kind] = mod
         except Exception as e:  # not built, or numba missing or broken
-            _KERNELS[kind] = False
-            _KERNELS[kind + "_error"] = f"{type(e).__name__}: {e}"
-    return _KERNELS[kind] or None
+            _MODULES[kind] = None
+            _ERRORS[kind] = f"{type(e).__name__}: {e}"
+    return _MODULES[kind]
 
 
 def _say(key: str, line: str):
-    if not _KERNELS.get("said " + key):
-        _KERNELS["said " + key] = True
+    if key not in _SAID:
+        _SAID.add(key)
         log.warning(line)
 
 
@@ -58,17 +60,17 @@ def kernels(kind: str = "auto"):
     "auto" takes the C++ kernels where the install built them, else numba's; each
     fallback is said once, in one log line."""
     if kind in ("auto", "native") and _load("native"):
-        return "native", _KERNELS["native"]
+        return "native", _MODULES["native"]
     if kind in ("auto", "numba") and _load("numba"):
         if kind == "auto":
-            err = _KERNELS["native_error"]
+            err = _ERRORS["native"]
             why = err.split(": ", 1)[1] if ": stale: " in err else (
                 "not built at install (no C++ compiler?); to build them, install one and rerun pip install")
             _say("numba", f"fused engine: the C++ kernels are {why}; numba's compile at the first pass instead "
                           "(about 30 s, then cached)")
-        return "numba", _KERNELS["numba"]
+        return "numba", _MODULES["numba"]
     tried = [k for k in ("native", "numba") if kind in ("auto", k)]
-    _say("torch", f"fused engine unavailable ({'; '.join(_KERNELS[k + '_error'] for k in tried)}); using the torch path")
+    _say("torch", f"fused engine unavailable ({'; '.join(_ERRORS[k] for k in tried)}); using the torch path")
     return None
 
 
