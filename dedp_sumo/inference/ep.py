@@ -195,6 +195,10 @@ class Engine:
         #: that ran on torch although the option is "fused" (run.json's engine record)
         self.passes = {"fused": 0, "torch": 0}
         self.torch_because: dict[str, int] = {}
+        if self.options.engine == "fused" and cm.device.type == "cpu":
+            from dedp_sumo.inference.fused import kernels
+
+            kernels(self.options.kernels)  # chosen now: a fallback's notice comes before any progress bar
         per_step = cm.kernel_entries
         if cm.device.type == "cpu" and per_step < 2e6 and "OMP_NUM_THREADS" not in os.environ:
             # small tensors: intra-op threads cost more in synchronisation than they
